@@ -66,7 +66,13 @@ typedef struct bd_param_desc {
   const char *def;      /* default value text; NULL: the parameter is required */
   const char *doc;      /* one line, with the source of the default where physical */
   const char *choices;  /* BD_ENUM: "a|b|c" */
+  double min, max;      /* numeric kinds: every value must lie in [min, max] (SI; the loader
+                           checks it); min == max == 0: no range. Effect blocks use it for the
+                           physical bounds that `alphasim diagnose` calibrates within. */
 } bd_param_desc;
+
+/* Nonzero when a parameter descriptor declares a range. */
+static inline int bd_param_has_range(const bd_param_desc *d) { return d->min < d->max; }
 
 /* A parameter value after loading (units converted to SI). */
 typedef struct bd_value {

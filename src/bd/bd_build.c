@@ -324,6 +324,12 @@ static int eval_param(scope *sc, bd_block *b, int pi, const bd_nl_param *np,
     v->rows = val.rows;
     if ((d->kind == BD_REAL || d->kind == BD_INT) && val.n != 1)
       return bd_err_set(e, file, line, "%s: expects one number, got %d", what, val.n);
+    if (bd_param_has_range(d))
+      for (int k = 0; k < val.n; k++)
+        if (!(val.v[k] >= d->min && val.v[k] <= d->max))
+          return bd_err_set(e, file, line, "%s: %g is outside its range %g..%g (SI units%s%s)",
+                            what, val.v[k], d->min, d->max, d->unit ? ": " : "",
+                            d->unit ? d->unit : "");
     if (d->kind == BD_INT) {
       double x = val.v[0];
       if (x != floor(x) || fabs(x) > 1e15)

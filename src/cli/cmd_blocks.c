@@ -57,6 +57,7 @@ static void describe(FILE *f, const bd_type *t) {
     fprintf(f, "  %-12s %-6s unit %-10s default %-10s %s", p->name, kind_name(p->kind),
             p->unit ? p->unit : "-", p->def ? p->def : "(required)", p->doc ? p->doc : "");
     if (p->kind == BD_ENUM) fprintf(f, " [%s]", p->choices);
+    if (bd_param_has_range(p)) fprintf(f, " [range %g..%g]", p->min, p->max);
     fprintf(f, "\n");
   }
   if (t->nx || t->nxd)
@@ -134,6 +135,7 @@ static void markdown(FILE *f) {
           md_escape(f, p->choices);
           fputc('.', f);
         }
+        if (bd_param_has_range(p)) fprintf(f, " Range %g..%g (SI).", p->min, p->max);
         fprintf(f, " |\n");
       }
     }
