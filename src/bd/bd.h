@@ -27,6 +27,10 @@ typedef struct bd_opts {
   const char *stop;
   const char *decimation;          /* log every Nth major step */
   const char *output;              /* CSV path for the log (overrides <logging file>) */
+  const char *text;                /* the root diagram's XML in memory (NULL: read the file):
+                                      path still names it and is the base of its relative
+                                      paths (a diagram edited in memory, `alphasim diagnose`) */
+  size_t text_len;
   int keep_on_error;               /* return a partial model for drawing when the netlist
                                       was built but does not compile (algebraic loops, open
                                       inputs, width mismatches, bad solver settings);

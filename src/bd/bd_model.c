@@ -28,7 +28,7 @@ bd_model *bd_model_load(const char *path, const bd_opts *o, bd_err *e) {
     return NULL;
   }
   m->opts = *o;
-  m->nl = bd_nl_load(path, e);
+  m->nl = bd_nl_load_text(path, o->text, o->text_len, e);
   if (!m->nl) goto fail;
   int built = bd_build(m, e);
   if (built < 0) goto fail; /* no complete netlist: nothing to draw either */

@@ -106,13 +106,26 @@ xmlDocPtr bd_xml_read(const char *path, bd_err *e) {
   size_t n = fread(buf, 1, (size_t)st.st_size, f);
   fclose(f);
   buf[n] = '\0';
+  xmlDocPtr doc = bd_xml_parse(buf, n, path, e);
+  free(buf);
+  return doc;
+}
+
+xmlDocPtr bd_xml_parse(const char *buf, size_t n, const char *path, bd_err *e) {
+  if (n > (size_t)BD_XML_MAX_BYTES) {
+    bd_err_set(e, path, 0, "diagram text too large (%zu bytes; limit %ld)", n, BD_XML_MAX_BYTES);
+    return NULL;
+  }
+  if (memchr(buf, '\0', n)) {
+    bd_err_set(e, path, 0, "diagram text holds a NUL byte");
+    return NULL;
+  }
   /* No DTD at all: this rules out entity declarations (and so entity-expansion attacks) and
    * external subsets before libxml2 sees the text. */
   const char *dt = find_doctype(buf);
   if (dt) {
     int line = 1;
     for (const char *p = buf; p < dt; p++) line += *p == '\n';
-    free(buf);
     bd_err_set(e, path, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
     return NULL;
   }
@@ -125,7 +138,6 @@ xmlDocPtr bd_xml_read(const char *path, bd_err *e) {
   xmlDocPtr doc = xmlReadMemory(buf, (int)n, path, NULL, opts);
   xmlSetExternalEntityLoader(old);
   xmlSetStructuredErrorFunc(NULL, NULL);
-  free(buf);
   if (!doc) {
     if (!e->set) bd_err_set(e, path, 0, "malformed XML");
     return NULL;
@@ -303,6 +315,7 @@ typedef struct loader {
 } loader;
 
 static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_file, int from_line,
+                                const char *text, size_t text_len,
                                 bd_err *e);
 
 /* The instance names of one diagram body, for the duplicate check: open addressing over
@@ -399,7 +412,7 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
           if (parse_params_of(n, file, &in->params, &in->nparams, "subsystem", e)) return -1;
           char *p = bd_path_join(file, in->src);
           if (!p) return bd_err_set(e, file, line, "out of memory");
-          in->def = load_file(L, p, file, line, e);
+          in->def = load_file(L, p, file, line, NULL, 0, e);
           free(p);
           if (!in->def) return -1;
         } else { /* inline definition */
@@ -490,7 +503,7 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
 }
 
 static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_file, int from_line,
-                                bd_err *e) {
+                                const char *text, size_t text_len, bd_err *e) {
   bd_nl_set *S = L->set;
   char real[PATH_MAX];
   if (!realpath(path, real)) {
@@ -524,7 +537,7 @@ static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_fi
                BD_SUBSYSTEM_MAX_DEPTH);
     return NULL;
   }
-  xmlDocPtr doc = bd_xml_read(path, e);
+  xmlDocPtr doc = text ? bd_xml_parse(text, text_len, path, e) : bd_xml_read(path, e);
   if (!doc) return NULL;
   struct bd_nl_file *nf = realloc(S->files, sizeof *S->files * (size_t)(S->nfiles + 1));
   if (!nf) {
@@ -589,14 +602,16 @@ static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_fi
   return rc ? NULL : d;
 }
 
-bd_nl_set *bd_nl_load(const char *path, bd_err *e) {
+bd_nl_set *bd_nl_load(const char *path, bd_err *e) { return bd_nl_load_text(path, NULL, 0, e); }
+
+bd_nl_set *bd_nl_load_text(const char *path, const char *text, size_t len, bd_err *e) {
   bd_nl_set *s = calloc(1, sizeof *s);
   if (!s) {
     bd_err_set(e, path, 0, "out of memory");
     return NULL;
   }
   loader L = {s, {0}, 0};
-  s->root = load_file(&L, path, NULL, 0, e);
+  s->root = load_file(&L, path, NULL, 0, text, len, e);
   if (!s->root) {
     bd_nl_free(s);
     return NULL;

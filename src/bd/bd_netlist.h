@@ -98,10 +98,16 @@ typedef struct bd_nl_set {
  * The loader never fetches external entities, DTDs or network resources, rejects DTDs, and
  * bounds file size and nesting depth. */
 bd_nl_set *bd_nl_load(const char *path, bd_err *e);
+/* The same with the root diagram's XML taken from text (len bytes) instead of the file at
+ * path; path still names it in messages and is the base of its relative paths (it must
+ * exist: a diagram edited in memory from the file there). text NULL: read the file. */
+bd_nl_set *bd_nl_load_text(const char *path, const char *text, size_t len, bd_err *e);
 void bd_nl_free(bd_nl_set *s);
 
 /* Parse an XML file safely (the loader's policy) into a document; for tools. */
 xmlDocPtr bd_xml_read(const char *path, bd_err *e);
+/* The same policy on text in memory (n bytes); path names it in messages. */
+xmlDocPtr bd_xml_parse(const char *buf, size_t n, const char *path, bd_err *e);
 
 /* Validate doc against the RELAX NG schema compiled into the program. */
 int bd_nl_validate(xmlDocPtr doc, const char *file, bd_err *e);

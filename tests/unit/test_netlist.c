@@ -173,6 +173,43 @@ int main(void) {
   CHECK_HAS(ts_last_error, "command line: --set nosuch=1: the diagram has no parameter 'nosuch'");
   ts_free(bs);
 
+  /* the root diagram's text from memory (bd_opts.text): the path names it and resolves its
+   * relative paths; the file on disk is not read */
+  {
+    put("mem.xml", "<diagram format='1'><block name='c' type='constant'/></diagram>\n");
+    char path[256];
+    snprintf(path, sizeof path, "%s/mem.xml", dir);
+    const char *text =
+        "<diagram format='1'>\n"
+        "  <param name='kk' value='4'/>\n"
+        "  <block name='c' type='constant'><param name='value' value='3'/></block>\n"
+        "  <subsystem name='d' src='lib/scale.xml'><param name='k' ref='kk'/></subsystem>\n"
+        "  <wire from='c' to='d.u'/>\n"
+        "</diagram>\n";
+    bd_opts o = {0};
+    o.registry = bk_registry;
+    o.text = text;
+    o.text_len = strlen(text);
+    bd_err e = {0};
+    bd_model *m = bd_model_load(path, &o, &e);
+    CHECK(m != NULL);
+    if (m) {
+      CHECK(bd_model_run(m, &e) == 0);
+      int w = 0;
+      const double *y = bd_model_signal(m, "d.y", &w);
+      CHECK(y && w == 1);
+      if (y) CHECK_NEAR(y[0], 12.0, 1e-12); /* 4 x 3 + 0 */
+      bd_model_free(m);
+    }
+    const char *bad = "<diagram format='1'>\n<block name='c' type='nosuch'/></diagram>\n";
+    o.text = bad;
+    o.text_len = strlen(bad);
+    bd_err e2 = {0};
+    CHECK(bd_model_load(path, &o, &e2) == NULL);
+    CHECK_HAS(e2.msg, "mem.xml:2:");
+    CHECK_HAS(e2.msg, "nosuch");
+  }
+
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   CHECK(system(cmd) == 0);
