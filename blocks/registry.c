@@ -28,6 +28,11 @@ extern const bd_type bk_alphashift, bk_shift_table, bk_lockup_control;
 extern const bd_type bk_torque_converter, bk_gearbox, bk_final_drive;
 /* electrical */
 extern const bd_type bk_battery, bk_alternator, bk_starter, bk_accessory;
+/* effects (alphasim diagnose) */
+extern const bd_type bk_cold_start, bk_transient_fuel, bk_dfco_refuel, bk_upshift_fuel;
+extern const bd_type bk_accessory_load, bk_mass_offset, bk_road_grade, bk_spin_loss;
+extern const bd_type bk_tc_slip, bk_tire_slip, bk_neutral_idle, bk_shift_speed;
+extern const bd_type bk_dfco_window;
 
 const bd_type *const bk_registry[] = {
     /* sources */
@@ -91,5 +96,19 @@ const bd_type *const bk_registry[] = {
     &bk_alternator,
     &bk_starter,
     &bk_accessory,
+    /* effects */
+    &bk_cold_start,
+    &bk_transient_fuel,
+    &bk_dfco_refuel,
+    &bk_upshift_fuel,
+    &bk_accessory_load,
+    &bk_mass_offset,
+    &bk_road_grade,
+    &bk_spin_loss,
+    &bk_tc_slip,
+    &bk_tire_slip,
+    &bk_neutral_idle,
+    &bk_shift_speed,
+    &bk_dfco_window,
     NULL,
 };

@@ -16,7 +16,7 @@ enum { P_MAP, P_RATIOS, P_FD, P_RADIUS, P_VINTAGE, P_RESERVE, P_MIN_BENEFIT, P_M
        P_DOWN_FRAC, P_CONS_DOWN, P_GEAR0, P_SCALE };
 enum { V_PAST, V_PRESENT, V_FUTURE };
 enum { CD_VINTAGE, CD_ON, CD_OFF };
-enum { I_V, I_ACCEL, I_GEAR, I_SHIFTING, I_FDEM };
+enum { I_V, I_ACCEL, I_GEAR, I_SHIFTING, I_FDEM, I_DW };
 
 #define MAX_GEARS 32
 
@@ -26,8 +26,10 @@ typedef struct as_data {
   bk_table *wot;           /* map->wot: speed -> wide-open-throttle torque */
   int n;                   /* gears */
   double k[MAX_GEARS];     /* transmission input speed per vehicle speed, rad/s per m/s */
+  double w_lin[MAX_GEARS]; /* minimum speed in gear before the idle_speed floor */
   double w_min[MAX_GEARS]; /* minimum speed in gear */
   double w_up[MAX_GEARS];  /* minimum speed after an upshift into the gear */
+  double floor_up;         /* lower bound of the minimum speed after an upshift */
   double w_red;            /* redline */
   double w_down;           /* maximum speed after a downshift */
   double p_rated, w_rated; /* rated power and its speed */
@@ -41,6 +43,9 @@ static const bd_port_desc in[] = {
     {"gear", 1, 0, "1", "engaged gear (0: neutral or mid-shift)"},
     {"shifting", 1, BD_OPTIONAL, "1", "1 while the gearbox shifts (0 if unconnected)"},
     {"F_dem", 1, BD_OPTIONAL, "N", "tractive force the driver asks for (the driver's F_dem); when connected the demand is F_dem x v instead of accel x WOT power"},
+    {"dw", 1, BD_OPTIONAL, "rad/s", "offset added to every minimum-speed limit (in gear, after "
+     "an upshift and its floor), kept >= idle_speed and <= redline (read at major steps; 0 if "
+     "unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"gear_cmd", 1, 0, "1", "commanded gear", BD_DEPS(0)},
@@ -206,9 +211,11 @@ static int configure(bd_block *b, bd_err *e) {
   for (int g = 0; g < n; g++) {
     d->k[g] = ratio[g] * bd_real(b, P_FD) / bd_real(b, P_RADIUS);
     double wm = n > 1 ? first + (top - first) * g / (n - 1) : first;
+    d->w_lin[g] = wm;
     d->w_min[g] = bd_fmax(wm, bd_real(b, P_IDLE));
     d->w_up[g] = bd_fmax(d->w_min[g] + bd_real(b, P_UP_MARGIN), floor_up);
   }
+  d->floor_up = floor_up;
   rated(d, bd_real(b, P_RED_POWER));
   const double w_max = d->wot->bp[0][d->wot->len[0] - 1];
   d->w_red = bd_fmin(w_max - bd_real(b, P_RED_OFFSET), d->w98);
@@ -243,18 +250,40 @@ typedef struct cand {
   int ok;     /* limits and torque reserve */
 } cand;
 
-static void evaluate(const bd_block *b, const as_data *d, int cur, double v, double P, cand *cs) {
+/* The minimum-speed limits with the offset dw (the dw input): in gear and after an upshift
+ * (with its floor) moved by dw, each at least idle_speed and at most the redline. dw = 0
+ * gives the configured limits. */
+typedef struct limits {
+  double w_min[MAX_GEARS], w_up[MAX_GEARS];
+} limits;
+
+static void offset_limits(const bd_block *b, const as_data *d, double dw, limits *L) {
+  if (dw == 0 || !isfinite(dw)) {
+    memcpy(L->w_min, d->w_min, sizeof(double) * (size_t)d->n);
+    memcpy(L->w_up, d->w_up, sizeof(double) * (size_t)d->n);
+    return;
+  }
+  const double idle = bd_real(b, P_IDLE);
+  for (int g = 0; g < d->n; g++) {
+    L->w_min[g] = bd_fmin(bd_fmax(d->w_lin[g] + dw, idle), d->w_red);
+    L->w_up[g] = bd_fmin(bd_fmax(L->w_min[g] + bd_real(b, P_UP_MARGIN), d->floor_up + dw),
+                         d->w_red); /* >= idle_speed: w_min is, and up_margin >= 0 */
+  }
+}
+
+static void evaluate(const bd_block *b, const as_data *d, const limits *L, int cur, double v,
+                     double P, cand *cs) {
   const double res = bd_real(b, P_RESERVE);
   for (int g = 0; g < d->n; g++) {
     cand *x = &cs[g];
     x->w = v * d->k[g];
     x->T = x->w > 0 ? P / x->w : 0;
     if (g > cur)
-      x->limits = x->w >= d->w_up[g] && x->w <= d->w_red;
+      x->limits = x->w >= L->w_up[g] && x->w <= d->w_red;
     else if (g < cur)
-      x->limits = x->w >= d->w_min[g] && x->w <= d->w_down;
+      x->limits = x->w >= L->w_min[g] && x->w <= d->w_down;
     else
-      x->limits = x->w >= d->w_min[g] && x->w <= d->w_red;
+      x->limits = x->w >= L->w_min[g] && x->w <= d->w_red;
     x->ok = x->limits && x->T <= (1 - res) * wot_at(d, x->w);
     double pt[2] = {x->w, x->T};
     x->fuel = bk_table_eval(d->fuel, pt, BK_METHOD_LINEAR, BK_EXTRAP_HOLD, NULL);
@@ -271,11 +300,13 @@ static int decide(const bd_block *b, const as_data *d, int cur, double v, double
   const double P = bd_connected(b, I_FDEM) ? bd_fmax(b->u[I_FDEM][0], 0.0) * v
                                             : accel * wot_power(d, w_cur);
   const double benefit = bd_real(b, P_MIN_BENEFIT);
-  evaluate(b, d, cur, v, P, cs);
+  limits L;
+  offset_limits(b, d, b->u[I_DW][0], &L);
+  evaluate(b, d, &L, cur, v, P, cs);
   /* forced: above redline, one gear up; below the minimum speed in gear, down to the highest
    * gear within its speed limits (first gear if none, e.g. coming to a stop) */
   if (w_cur > d->w_red && cur + 1 < d->n) return cur + 1;
-  if (w_cur < d->w_min[cur] && cur > 0) {
+  if (w_cur < L.w_min[cur] && cur > 0) {
     for (int g = cur - 1; g >= 0; g--)
       if (cs[g].limits) return g;
     return cs[0].w <= d->w_down ? 0 : cur;
@@ -343,7 +374,12 @@ const bd_type bk_alphashift = {
            "which counts from the end of the last shift. "
            "Hysteresis comes from min_benefit, the 10 rad/s margin and the 80 % downshift "
            "limit. Every number is a parameter (0 selects the vintage value). The decision is "
-           "output from the next pass (no feedthrough: a one-step delay). To replay a "
+           "output from the next pass (no feedthrough: a one-step delay). dw (an attach point for "
+           "diagnosed effects, doc/effects.md; 0 when unconnected, read at major steps) moves "
+           "the shift points: it is added to every minimum-speed limit (the minimum in each "
+           "gear before its idle_speed floor, the floor of the minimum after an upshift, and "
+           "so the minimum after an upshift), each kept at least idle_speed and at most the "
+           "redline; the redline and the maximum after a downshift stay. To replay a "
            "recorded gear instead, use a timeseries block with interpolation 'previous' on the "
            "recorded gear column in place of this block.",
     .in = in, .n_in = BD_COUNT(in),

@@ -25,6 +25,9 @@ static const bd_port_desc in[] = {
     {"ke_rotating", 1, BD_OPTIONAL, "J", "kinetic energy of the rotating inertias"},
     {"pe", 1, BD_OPTIONAL, "J", "potential energy (used for the gradient line when grade is "
                                 "not connected)"},
+    {"effects", 1, BD_OPTIONAL, "J", "energy taken by diagnosed effects that no other line holds "
+                                     "(extra crank load work, extra road force work; "
+                                     "doc/effects.md)"},
 };
 
 const bd_type bk_energy_audit = {
@@ -36,7 +39,8 @@ const bd_type bk_energy_audit = {
            "and prints their changes in the layout of the ALPHA paper's Figure 2 (fuel, "
            "stored, kinetic and potential energy, engine energy and efficiency, road load, "
            "gradient, brakes, accessories, driveline by component, tire slip, net kinetic "
-           "energy change, total loss, simulation error, energy conservation %). Every input "
+           "energy change, total loss, simulation error, energy conservation %; and, when "
+           "diagnosed effects took energy, their line). Every input "
            "is optional and cumulative in J (loss paths positive when dissipating); an "
            "unconnected line reads 0. doc/procedures.md defines each line.",
     .in = in, .n_in = BD_COUNT(in),

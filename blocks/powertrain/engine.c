@@ -16,7 +16,7 @@ enum {
   P_TR_K, P_TR_CAP, P_TR_TAU,
   P_CDA_FRAC, P_CDA_PEN, P_CDA_TIME, P_CDA_HYST_T, P_CDA_HYST_W, P_SCALE
 };
-enum { I_W, I_PEDAL, I_TRED, I_TACC, I_ON };
+enum { I_W, I_PEDAL, I_TRED, I_TACC, I_ON, I_FUEL_ADJ, I_DFCO_DW, I_DFCO_DT };
 enum { O_T, O_J, O_FUEL, O_MFUEL, O_EFUEL, O_EBRAKE, O_TBRAKE, O_TMAX, O_DFCO, O_RUNNING, O_KE, O_TMIN };
 /* continuous states: air-path torque, boost torque above the NA curve, idle integral, filtered
  * power (transient multiplier), fuel mass, brake work */
@@ -65,14 +65,21 @@ static const bd_port_desc in[] = {
     {"T_acc", 1, BD_FT | BD_OPTIONAL, "N*m",
      "net external load on the crank: accessories + alternator - starter"},
     {"on", 1, BD_OPTIONAL, "1", "run command (> 0.5); 1 when unconnected"},
+    {"fuel_adj", 1, BD_FT | BD_OPTIONAL, "1",
+     "fuel correction: fuel x (1 + fuel_adj), below -1 counts as -1 (feeds only fuel, m_fuel, "
+     "E_fuel; 0 if unconnected)"},
+    {"dfco_dw", 1, BD_OPTIONAL, "rad/s",
+     "offset added to dfco_speed and dfco_exit_speed (read at major steps; 0 if unconnected)"},
+    {"dfco_dt", 1, BD_OPTIONAL, "s",
+     "offset added to dfco_delay, the result at least 0 (read at major steps; 0 if unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"T", 1, 0, "N*m", "torque to the driveline, T_brake - T_acc",
      BD_DEPS(BD_IN(I_W) | BD_IN(I_TRED) | BD_IN(I_TACC))},
     {"J", 1, 0, "kg*m^2", "engine rotating inertia (parameter J)", BD_DEPS(0)},
-    {"fuel", 1, 0, "kg/s", "fuel rate, with all adjustments (0 in DFCO and when stopped)",
-     BD_DEPS(BD_IN(I_W))},
-    {"m_fuel", 1, 0, "kg", "fuel used, integral of fuel", BD_DEPS(0)},
+    {"fuel", 1, 0, "kg/s", "fuel rate, with all adjustments and fuel_adj (0 in DFCO and when "
+     "stopped)", BD_DEPS(BD_IN(I_W) | BD_IN(I_FUEL_ADJ))},
+    {"m_fuel", 1, 0, "kg", "fuel used, integral of fuel (with fuel_adj)", BD_DEPS(0)},
     {"E_fuel", 1, 0, "J", "fuel energy used, lhv * m_fuel", BD_DEPS(0)},
     {"E_brake", 1, 0, "J", "brake work, integral of T_brake * w", BD_DEPS(0)},
     {"T_brake", 1, 0, "N*m", "brake torque: delivered combustion torque, or CT / drag when not "
@@ -163,6 +170,26 @@ static inline double eval2(const bk_table *t, double x0, double x1, bk_cache *k)
   return bk_table_eval_cached(t, x, BK_METHOD_LINEAR, BK_EXTRAP_HOLD, k);
 }
 
+
+/* The fuel_adj multiplier 1 + fuel_adj, at least 0 (1 exactly when fuel_adj is 0; a NaN
+ * passes, so the fuel integral stops the run rather than hiding it). */
+static inline double fuel_mult(const bd_block *b) {
+  const double a = b->u[I_FUEL_ADJ][0];
+  return 1 + (a < -1 ? -1 : a);
+}
+
+/* The DFCO enable and exit speeds and the delay with the offsets dfco_dw and dfco_dt (read at
+ * major steps): both speeds move by dfco_dw, the exit speed kept within [stall_speed,
+ * enable speed] (its own value if that is below stall_speed) and the enable speed not below
+ * that floor; the delay not below 0. Without offsets, the parameters exactly. */
+static void dfco_window(const bd_block *b, double *enable, double *exit, double *delay) {
+  const double dw = b->u[I_DFCO_DW][0], dt = b->u[I_DFCO_DT][0];
+  const double ex0 = bd_real(b, P_DFCO_EXIT), lo = bd_fmin(bd_real(b, P_STALL), ex0);
+  const double en = bd_fmax(bd_real(b, P_DFCO_SPEED) + dw, lo);
+  *enable = en;
+  *exit = bd_fmin(bd_fmax(ex0 + dw, lo), en);
+  *delay = bd_fmax(bd_real(b, P_DFCO_DELAY) + dt, 0.0);
+}
 
 static int on_cmd(const bd_block *b) {
   return bd_connected(b, I_ON) ? b->u[I_ON][0] > 0.5 : 1;
@@ -396,7 +423,17 @@ static void init(bd_block *b, bd_ctx *c) {
    (uint64_t)1 << O_TMAX | (uint64_t)1 << O_TMIN)
 
 static void output(bd_block *b, bd_ctx *c) {
-  const engine_data *d = b->data;
+  engine_data *d = b->data;
+  if (c->need == (uint64_t)1 << O_FUEL) { /* the fuel node alone (it reads fuel_adj) */
+    const double w = b->u[I_W][0];
+    if (!(d->m_ok && w == d->m.w && b->x[X_A] == d->m_xa && b->x[X_P] == d->m_xp &&
+          c->t == d->m_t)) {
+      op o;
+      operating_point(b, c, &o);
+    }
+    b->y[O_FUEL][0] = d->m.fuel * fuel_mult(b);
+    return;
+  }
   b->y[O_J][0] = bd_real(b, P_J);
   b->y[O_MFUEL][0] = b->x[X_M];
   b->y[O_EFUEL][0] = d->lhv * b->x[X_M];
@@ -409,7 +446,7 @@ static void output(bd_block *b, bd_ctx *c) {
   op o;
   operating_point(b, c, &o);
   b->y[O_T][0] = o.T_brake - b->u[I_TACC][0];
-  b->y[O_FUEL][0] = o.fuel;
+  b->y[O_FUEL][0] = o.fuel * fuel_mult(b);
   b->y[O_TBRAKE][0] = o.T_brake;
   b->y[O_TMAX][0] = o.wot;
   if (o.run) {
@@ -441,7 +478,7 @@ static void derivatives(bd_block *b, bd_ctx *c) {
                    !(err < 0 && I <= d->i_lo);
   b->dx[X_I] = gate ? bd_real(b, P_KI) * err : 0.0;
   b->dx[X_P] = (o.P - b->x[X_P]) / bd_real(b, P_TR_TAU);
-  b->dx[X_M] = o.fuel;
+  b->dx[X_M] = o.fuel * fuel_mult(b);
   b->dx[X_EB] = o.T_brake * o.w;
 }
 
@@ -493,8 +530,9 @@ static void update(bd_block *b, bd_ctx *c) {
      * dfco_exit_speed, with the refuel enrichment after a long cut */
     const double Td = demand(b, &o, NULL);
     const int closed = Td <= o.ct + CLOSED_FRAC * (o.wot - o.ct);
-    const int cond = bd_int(b, P_DFCO) && closed &&
-                     w > bd_real(b, o.dfco ? P_DFCO_EXIT : P_DFCO_SPEED);
+    double w_enable, w_exit, delay;
+    dfco_window(b, &w_enable, &w_exit, &delay);
+    const int cond = bd_int(b, P_DFCO) && closed && w > (o.dfco ? w_exit : w_enable);
     if (o.dfco) {
       if (!cond) {
         xd[D_DFCO] = 0;
@@ -504,7 +542,7 @@ static void update(bd_block *b, bd_ctx *c) {
       }
     } else if (cond) {
       if (isnan(xd[D_CT_T0])) xd[D_CT_T0] = t;
-      if (t - xd[D_CT_T0] >= bd_real(b, P_DFCO_DELAY) - eps) {
+      if (t - xd[D_CT_T0] >= delay - eps) {
         xd[D_DFCO] = 1;
         xd[D_CUT_T0] = t;
         xd[D_REFUEL_T0] = NAN;
@@ -570,7 +608,15 @@ const bd_type bk_engine = {
            "runs if w >= start_speed, with its lags at the steady state of the demand then. "
            "Fuel is never negative; m_fuel, E_brake and the lag states are continuous states "
            "(E_fuel = lhv m_fuel); modes change at major steps (update), and DFCO, refuel and "
-           "CDA timers count from major steps. Defaults and their derivation: doc/engine.md.",
+           "CDA timers count from major steps. Attach points for diagnosed effects "
+           "(doc/effects.md), all reading 0 when unconnected: fuel_adj multiplies the fuel "
+           "rate by 1 + fuel_adj (at least 0) and is the only input besides w the fuel output "
+           "reads directly (the other outputs never read it, so an effect may compute it from "
+           "T_brake, w, running or dfco without a loop), m_fuel and E_fuel integrating the "
+           "adjusted rate; dfco_dw moves dfco_speed and dfco_exit_speed together (the exit "
+           "speed kept between stall_speed and the enable speed) and dfco_dt adds to "
+           "dfco_delay (at least 0), both read at major steps. Defaults and their derivation: "
+           "doc/engine.md.",
     .in = in, .n_in = BD_COUNT(in),
     .out = out, .n_out = BD_COUNT(out),
     .params = params, .n_params = BD_COUNT(params),

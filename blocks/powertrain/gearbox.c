@@ -11,7 +11,7 @@ enum {
   P_W_FADE, P_J_IN, P_J_OUT, P_J_GEAR, P_SHIFT_TIME, P_SYNC_TAU, P_SYNC_FILTER, P_SYNC_TOL,
   P_GEAR0, P_W0
 };
-enum { I_T, I_J, I_W, I_CMD };
+enum { I_T, I_J, I_W, I_CMD, I_TDRAG };
 enum {
   O_T, O_J, O_W, O_T_RED, O_GEAR, O_SHIFTING,
   O_E_SPIN, O_E_MESH, O_E_INERTIA, O_E_SHIFT, O_KE
@@ -40,10 +40,13 @@ static const bd_port_desc in[] = {
     {"J", 1, BD_FT | BD_OPTIONAL, "kg*m^2", "inertia coupled upstream of the input"},
     {"w", 1, BD_FT, "rad/s", "output speed, from downstream"},
     {"gear_cmd", 1, 0, "1", "commanded gear, 0 neutral, 1..n (rounded; read at major steps)"},
+    {"T_drag", 1, BD_FT | BD_OPTIONAL, "N*m", "extra drag torque at the input, added to the spin "
+     "loss (opposes rotation, fades below w_fade; negative reduces the map's spin loss, at most "
+     "to 0; 0 if unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"T", 1, 0, "N*m", "output torque passed downstream",
-     BD_DEPS(BD_IN(I_T) | BD_IN(I_J) | BD_IN(I_W))},
+     BD_DEPS(BD_IN(I_T) | BD_IN(I_J) | BD_IN(I_W) | BD_IN(I_TDRAG))},
     {"J", 1, 0, "kg*m^2", "inertia passed downstream: in gear (J_up + J_in + J_gear) x ratio^2 + "
      "J_out; J_out while shifting or in neutral", BD_DEPS(BD_IN(I_J))},
     {"w", 1, 0, "rad/s", "input speed, sent upstream (ratio x output speed in gear)",
@@ -53,8 +56,8 @@ static const bd_port_desc out[] = {
     {"gear", 1, 0, "1", "engaged gear; 0 in neutral and while shifting (the contract's convention)",
      BD_DEPS(0)},
     {"shifting", 1, 0, "1", "1 while a shift synchronises", BD_DEPS(0)},
-    {"E_spin", 1, 0, "J", "spin loss: the loss map at zero torque, times the input speed",
-     BD_DEPS(0)},
+    {"E_spin", 1, 0, "J", "spin loss: the loss map at zero torque plus T_drag, times the input "
+     "speed", BD_DEPS(0)},
     {"E_mesh", 1, 0, "J", "mesh loss: the torque-dependent rest of the map and the efficiency "
      "losses", BD_DEPS(0)},
     {"E_inertia", 1, 0, "J", "gear-specific inertias: kinetic energy discarded at disengagement "
@@ -131,12 +134,27 @@ static double fade(const bd_block *b, double w) {
   return wf > 0 ? sat1(w / wf) : (w > 0) - (w < 0);
 }
 
-/* The loss map's spin torque (at zero torque) of gear g at input speed w, opposing rotation. */
+/* The spin torque L0 (the loss map's at zero torque, 0 without one) with the T_drag input
+ * added: at least 0 when T_drag is negative (it may take away the map's spin loss, not drive
+ * the gearbox); L0 itself when T_drag is 0. */
+static double with_drag(const bd_block *b, double L0) {
+  const double Td = b->u[I_TDRAG][0];
+  if (Td == 0) return L0;
+  return L0 + bd_fmax(Td, -bd_fmax(L0, 0.0));
+}
+
+/* The spin torque (the loss map's at zero torque, plus T_drag) of gear g at input speed w,
+ * opposing rotation. */
 static double spin_torque(const bd_block *b, int g, double w) {
   gb_data *d = b->data;
-  if (!d->loss.t || bd_int(b, P_LOSS_TYPE) != LOSS_TORQUE) return 0;
-  const double x[3] = {g, fabs(w), 0};
-  return fade(b, w) * bk_map_eval(&d->loss, x, &d->c_spin);
+  double L0 = 0;
+  if (d->loss.t && bd_int(b, P_LOSS_TYPE) == LOSS_TORQUE) {
+    const double x[3] = {g, fabs(w), 0};
+    L0 = bk_map_eval(&d->loss, x, &d->c_spin);
+  } else if (b->u[I_TDRAG][0] == 0) {
+    return 0;
+  }
+  return fade(b, w) * with_drag(b, L0);
 }
 
 /* Torque Tg entering gear g at speed wg (its input side): the output torque; adds the mesh
@@ -148,18 +166,21 @@ static double through_gear(const bd_block *b, int g, double Tg, double wg, int w
   gb_data *d = b->data;
   const double s = wg < 0 ? -1.0 : 1.0, f = fade(b, wg);
   double eff = per_gear(b, P_EFF, g), Tspin = 0, Tmesh = 0;
+  int torque_map = 0;
   if (d->loss.t) {
     const double x[3] = {g, fabs(wg), Tg * s};
     const double L = bk_map_eval(&d->loss, x, &d->c_loss);
     if (bd_int(b, P_LOSS_TYPE) == LOSS_TORQUE) {
       const double x0[3] = {g, fabs(wg), 0};
       const double L0 = bk_map_has(&d->loss, A_TORQUE) ? bk_map_eval(&d->loss, x0, &d->c_loss0) : L;
-      Tspin = f * L0;
+      Tspin = f * with_drag(b, L0);
       Tmesh = f * (L - L0);
+      torque_map = 1;
     } else {
       eff *= L;
     }
   }
+  if (!torque_map && b->u[I_TDRAG][0] != 0) Tspin = f * with_drag(b, 0);
   const double Tn = Tg - (with_spin ? Tspin : 0) - Tmesh;
   const double Tno = Tn * wg >= 0 ? Tn * eff : Tn / eff;
   if (with_spin) *Ps += Tspin * wg;
@@ -470,7 +491,12 @@ const bd_type bk_gearbox = {
            "(gear, input speed, input torque), multilinear with the ends held, read at |w_in| "
            "and at the torque in the direction of rotation; torque losses oppose rotation and "
            "fade out below w_fade. E_spin is the map at zero torque times the input speed, "
-           "E_mesh the rest with the efficiency losses. A change of gear_cmd (read at major "
+           "E_mesh the rest with the efficiency losses. T_drag (an attach point for diagnosed "
+           "effects, doc/effects.md; 0 when unconnected) is an extra drag torque at the input "
+           "added to that spin torque in every mode (in gear, shifting, neutral), with its "
+           "sign against rotation and the same fade, and booked in E_spin; a negative T_drag "
+           "can reduce the map's spin torque to 0, not below. It reaches only the output "
+           "torque (like T), never the upstream speed w. A change of gear_cmd (read at major "
            "steps) disengages the gear, booking its gear-specific inertia's kinetic energy in "
            "E_inertia; to 0 the input side runs free in neutral, J_s dw_in/dt = T - T_spin(gear "
            "0), J_s = J_up + J_in. To another gear it synchronises for shift_time (whole "

@@ -12,9 +12,10 @@
 
 enum { P_RADIUS, P_MASS, P_TRACTION_G, P_CURVE_SLIP, P_CURVE_FORCE, P_CURVE_FILE, P_USE_SLIP,
        P_TAU, P_CRR, P_JWHEEL };
-enum { I_T, I_J, I_V };
+enum { I_T, I_J, I_V, I_SLIP_GAIN };
 enum { O_F, O_MEQ, O_W, O_ESLIP, O_ERR, O_SLIP, O_KE };
 enum { X_S, X_ESLIP, X_ERR };   /* continuous: slip, slip loss, rolling resistance work */
+enum { D_GAIN };                /* discrete: the slip multiplier 1 + slip_gain, latched */
 
 typedef struct tire_data {
   bk_table *curve; /* slip as a function of normalised force (breakpoints: force) */
@@ -25,6 +26,8 @@ static const bd_port_desc in[] = {
     {"T", 1, BD_FT, "N*m", "wheel torque from upstream (the final drive)"},
     {"J", 1, BD_FT | BD_OPTIONAL, "kg*m^2", "inertia coupled upstream, at the wheel (0 if unconnected)"},
     {"v", 1, BD_FT, "m/s", "vehicle speed from the vehicle body"},
+    {"slip_gain", 1, BD_OPTIONAL, "1", "the curve's slip is multiplied by 1 + slip_gain (below -1 "
+     "counts as -1; read at major steps; 0 if unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"F", 1, 0, "N", "tractive force T/r less rolling resistance (and the slip-change term, "
@@ -164,6 +167,17 @@ static int configure(bd_block *b, bd_err *e) {
 static void init(bd_block *b, bd_ctx *c) {
   (void)c;
   b->x[X_S] = b->x[X_ESLIP] = b->x[X_ERR] = 0;
+  b->xd[D_GAIN] = 1;
+}
+
+/* Latch 1 + slip_gain (at least 0) for the coming step. */
+static void update(bd_block *b, bd_ctx *c) {
+  const double g = b->u[I_SLIP_GAIN][0];
+  const double m = 1 + (g < -1 ? -1 : g); /* a NaN passes (the slip state then stops the run) */
+  if (m != b->xd[D_GAIN]) {
+    b->xd[D_GAIN] = m;
+    if (bd_int(b, P_USE_SLIP)) bd_changed(c);
+  }
 }
 
 static double radius(const bd_block *b) { return bd_real(b, P_RADIUS); }
@@ -175,7 +189,8 @@ static double slip_rate(const bd_block *b) {
   if (!bd_int(b, P_USE_SLIP)) return 0;
   tire_data *d = b->data;
   const double fn = b->u[I_T][0] / radius(b) / (bd_real(b, P_TRACTION_G) * bd_real(b, P_MASS) * G_N);
-  const double target = bk_table_eval1_cached(d->curve, fn, BK_METHOD_LINEAR, BK_EXTRAP_HOLD, &d->c_curve);
+  double target = bk_table_eval1_cached(d->curve, fn, BK_METHOD_LINEAR, BK_EXTRAP_HOLD, &d->c_curve);
+  if (b->xd[D_GAIN] != 1) target *= b->xd[D_GAIN];
   return (target - b->x[X_S]) / bd_real(b, P_TAU);
 }
 
@@ -227,14 +242,19 @@ const bd_type bk_tire = {
            "reporting their kinetic energy at w the energy audit closes. Rolling resistance "
            "(Crr > 0, only when the road load is not given by ABC coefficients, which contain "
            "it) is integrated as E_rr; at standstill the vehicle body treats the negative F it "
-           "leaves as resisted. KE is the wheels' own inertia J_wheel*w^2/2.",
+           "leaves as resisted. KE is the wheels' own inertia J_wheel*w^2/2. slip_gain (an "
+           "attach point for diagnosed effects, doc/effects.md; 0 when unconnected, read at "
+           "major steps) multiplies the curve's slip by 1 + slip_gain (at least 0): a softer "
+           "tire, or roll slip on a dynamometer; E_slip books the loss as before.",
     .in = in, .n_in = BD_COUNT(in),
     .out = out, .n_out = BD_COUNT(out),
     .params = params, .n_params = BD_COUNT(params),
     .nx = 3,
+    .nxd = 1,
     .configure = configure,
     .init = init,
     .output = output,
     .derivatives = derivatives,
+    .update = update,
     .destroy = destroy,
 };

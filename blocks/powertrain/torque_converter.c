@@ -15,10 +15,15 @@ enum {
   P_PL_SPEED, P_PL_PRESSURE, P_PL_TABLE, P_PL_FILE, P_PL_COLUMNS, P_W_FADE,
   P_LOCKED0, P_W0
 };
-enum { I_T, I_J, I_W, I_LOCK, I_P };
+enum { I_T, I_J, I_W, I_LOCK, I_P, I_SLIP, I_OPEN };
 enum { O_T, O_J, O_W, O_E_FLUID, O_E_LOCKUP, O_E_PUMP, O_KE, O_LOCKED, O_SR, O_TR };
 enum { X_WP, X_E_FLUID, X_E_LOCKUP, X_E_PUMP };         /* continuous states */
-enum { D_MODE, D_SGN, D_T0, D_SLIP, D_E_JUMP };         /* discrete states */
+/* discrete states: mode, clutch torque sign while engaging, engagement start, last slip;
+ * energy booked at major steps (kinetic energy at jumps of the pump speed, see D_JS); the
+ * controlled slip applied while locked, and J_s x that slip (J_s the pump side's inertia,
+ * upstream J + J_pump, when it was set); the neutral-idle decoupling. The inputs are latched
+ * at major steps. */
+enum { D_MODE, D_SGN, D_T0, D_SLIP, D_E_JUMP, D_LSLIP, D_JS, D_OPEN, NXD };
 enum { M_OPEN, M_ENGAGING, M_LOCKED };                   /* D_MODE */
 enum { A_SPEED, A_PRESSURE };                            /* pump loss map axes */
 
@@ -30,6 +35,11 @@ static const bd_port_desc in[] = {
      "major steps)"},
     {"p_line", 1, BD_FT | BD_OPTIONAL, "Pa", "line pressure for the pump loss map (0 if "
      "unconnected)"},
+    {"slip", 1, BD_OPTIONAL, "rad/s", "controlled slip of the locked clutch, >= 0 (clamped): "
+     "while driving, the pump runs this much faster than the turbine (read at major steps; 0 "
+     "if unconnected)"},
+    {"open", 1, BD_OPTIONAL, "1", "neutral-idle decoupling 0..1 (clamped): while unlocked the "
+     "fluid torques are multiplied by 1 - open (read at major steps; 0 if unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"T", 1, 0, "N*m", "turbine torque passed downstream (fluid plus lockup clutch torque; "
@@ -37,17 +47,18 @@ static const bd_port_desc out[] = {
      BD_DEPS(BD_IN(I_T) | BD_IN(I_W) | BD_IN(I_P))},
     {"J", 1, 0, "kg*m^2", "inertia passed downstream: the turbine's; locked, also the pump's "
      "and everything upstream", BD_DEPS(BD_IN(I_J))},
-    {"w", 1, 0, "rad/s", "pump speed, sent upstream (the turbine speed when locked)",
-     BD_DEPS(BD_IN(I_W))},
+    {"w", 1, 0, "rad/s", "pump speed, sent upstream (locked: the turbine speed, plus the "
+     "controlled slip)", BD_DEPS(BD_IN(I_W))},
     {"E_fluid", 1, 0, "J", "converter fluid loss, integral of T_pump*w_pump - T_turbine*w_turbine",
      BD_DEPS(0)},
     {"E_lockup", 1, 0, "J", "lockup clutch loss: slip while engaging, kinetic energy discarded at "
-     "lock-up, and the lockup efficiency loss while locked", BD_DEPS(0)},
+     "lock-up and at changes of the controlled slip, the lockup efficiency loss and the "
+     "controlled slip's clutch torque x slip while locked", BD_DEPS(BD_IN(I_W))},
     {"E_pump", 1, 0, "J", "transmission pump loss, integral of T_pumploss*w_pump", BD_DEPS(0)},
     {"KE", 1, 0, "J", "kinetic energy of the pump and turbine inertias", BD_DEPS(BD_IN(I_W))},
     {"locked", 1, 0, "1", "1 while the lockup clutch is locked", BD_DEPS(0)},
-    {"SR", 1, 0, "1", "speed ratio w_turbine / w_pump (1 locked; 0 while |w_pump| < 1e-3 rad/s)",
-     BD_DEPS(BD_IN(I_W))},
+    {"SR", 1, 0, "1", "speed ratio w_turbine / w_pump (1 locked without controlled slip; 0 while "
+     "|w_pump| < 1e-3 rad/s)", BD_DEPS(BD_IN(I_W))},
     {"TR", 1, 0, "1", "torque ratio now: TR(SR) while unlocked and the pump drives (SR < 1), 1 locked or overrunning", BD_DEPS(BD_IN(I_W))},
 };
 static const bd_param_desc params[] = {
@@ -145,6 +156,17 @@ static void fluid(tc_data *d, double wp, double wt, double *Tp, double *Tt) {
     const double s = bd_fmin(bd_fmax(wp / wt, 0.0), 1.0);
     *Tt = -capacity(d, s) * wt * at;
     *Tp = *Tt;
+  }
+}
+
+/* The fluid torques with the neutral-idle decoupling: both times (1 - open), latched. */
+static void fluid_open(const bd_block *b, tc_data *d, double wp, double wt, double *Tp,
+                       double *Tt) {
+  fluid(d, wp, wt, Tp, Tt);
+  const double o = b->xd[D_OPEN];
+  if (o != 0) {
+    *Tp *= 1 - o;
+    *Tt *= 1 - o;
   }
 }
 
@@ -383,10 +405,13 @@ static void init(bd_block *b, bd_ctx *c) {
   b->xd[D_T0] = 0;
   b->xd[D_SLIP] = NAN;
   b->xd[D_E_JUMP] = 0;
+  b->xd[D_LSLIP] = 0;
+  b->xd[D_JS] = 0;
+  b->xd[D_OPEN] = 0;
 }
 
 static double pump_speed(const bd_block *b) {
-  return b->xd[D_MODE] == M_LOCKED ? b->u[I_W][0] : b->x[X_WP];
+  return b->xd[D_MODE] == M_LOCKED ? b->u[I_W][0] + b->xd[D_LSLIP] : b->x[X_WP];
 }
 
 static void output(bd_block *b, bd_ctx *c) {
@@ -394,15 +419,15 @@ static void output(bd_block *b, bd_ctx *c) {
   const double wt = b->u[I_W][0], Jp = bd_real(b, P_J_PUMP), Jt = bd_real(b, P_J_TURBINE);
   const double wp = pump_speed(b);
   if (b->xd[D_MODE] == M_LOCKED) {
-    if (bd_needs(c, O_T)) b->y[O_T][0] = locked_torque(b, b->u[I_T][0] - pump_loss(b, wt), wt);
+    if (bd_needs(c, O_T)) b->y[O_T][0] = locked_torque(b, b->u[I_T][0] - pump_loss(b, wp), wt);
     b->y[O_J][0] = b->u[I_J][0] + Jp + Jt;
-    b->y[O_W][0] = wt;
-    b->y[O_SR][0] = 1;
+    b->y[O_W][0] = wp;
+    b->y[O_SR][0] = b->xd[D_LSLIP] != 0 && fabs(wp) >= 1e-3 ? wt / wp : 1;
     b->y[O_TR][0] = 1;
   } else {
     if (bd_needs(c, O_T)) {
       double Tp, Tt;
-      fluid(d, wp, wt, &Tp, &Tt);
+      fluid_open(b, d, wp, wt, &Tp, &Tt);
       const double Tc = b->xd[D_MODE] == M_ENGAGING ? b->xd[D_SGN] * lock_capacity(b, c->t) : 0;
       b->y[O_T][0] = Tt + Tc;
     }
@@ -415,7 +440,10 @@ static void output(bd_block *b, bd_ctx *c) {
                         : 1.0;
   }
   b->y[O_E_FLUID][0] = b->x[X_E_FLUID];
-  b->y[O_E_LOCKUP][0] = b->x[X_E_LOCKUP] + b->xd[D_E_JUMP];
+  /* with controlled slip s the clutch passes T - J_s dw/dt, not T: its loss is T s (the
+   * state) less J_s s (w_t - w_t0), w_t0 folded into D_E_JUMP when s was set */
+  b->y[O_E_LOCKUP][0] = b->x[X_E_LOCKUP] + b->xd[D_E_JUMP] -
+                        (b->xd[D_MODE] == M_LOCKED ? b->xd[D_JS] * wt : 0);
   b->y[O_E_PUMP][0] = b->x[X_E_PUMP];
   b->y[O_KE][0] = 0.5 * (Jp * wp * wp + Jt * wt * wt);
   b->y[O_LOCKED][0] = b->xd[D_MODE] == M_LOCKED;
@@ -425,11 +453,14 @@ static void derivatives(bd_block *b, bd_ctx *c) {
   tc_data *d = b->data;
   const double T = b->u[I_T][0], wt = b->u[I_W][0];
   if (b->xd[D_MODE] == M_LOCKED) {
-    const double Tpl = pump_loss(b, wt), Tn = T - Tpl;
+    /* power in T w_p, out T_out w_t: the efficiency loss, the controlled slip's Tn x slip
+     * (both E_lockup) and the pump loss (E_pump) */
+    const double ls = b->xd[D_LSLIP], wp = wt + ls;
+    const double Tpl = pump_loss(b, wp), Tn = T - Tpl;
     b->dx[X_WP] = 0;
     b->dx[X_E_FLUID] = 0;
-    b->dx[X_E_LOCKUP] = (Tn - locked_torque(b, Tn, wt)) * wt;
-    b->dx[X_E_PUMP] = Tpl * wt;
+    b->dx[X_E_LOCKUP] = (Tn - locked_torque(b, Tn, wt)) * wt + Tn * ls;
+    b->dx[X_E_PUMP] = Tpl * wp;
     return;
   }
   const double J = b->u[I_J][0] + bd_real(b, P_J_PUMP);
@@ -440,7 +471,7 @@ static void derivatives(bd_block *b, bd_ctx *c) {
   }
   const double wp = b->x[X_WP];
   double Tp, Tt;
-  fluid(d, wp, wt, &Tp, &Tt);
+  fluid_open(b, d, wp, wt, &Tp, &Tt);
   const double Tc = b->xd[D_MODE] == M_ENGAGING ? b->xd[D_SGN] * lock_capacity(b, c->t) : 0;
   const double Tpl = pump_loss(b, wp);
   b->dx[X_WP] = (T - Tp - Tc - Tpl) / J;
@@ -451,15 +482,55 @@ static void derivatives(bd_block *b, bd_ctx *c) {
 
 static double sgn(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
 
+/* The controlled slip to apply while locked, from the slip input (clamped to >= 0, NaN as 0):
+ * only while the clutch drives the turbine (the torque through it, T - pump loss at the
+ * current pump speed, has the turbine's direction); driven back (coasting) it holds fully
+ * locked, as a slipping clutch cannot pass torque against its slip. */
+static double slip_target(const bd_block *b, double wt, double wp) {
+  const double s = b->u[I_SLIP][0];
+  if (!(s > 0)) return 0;
+  const double Tn = b->u[I_T][0] - pump_loss(b, wp);
+  return Tn * wt > 0 ? (isfinite(s) ? s : 0) : 0;
+}
+
+/* Locked: set the controlled slip to s, the pump side (upstream J + J_pump) jumping from w_p
+ * to w_t + s; its kinetic energy change is booked in E_lockup, as at lock-up, and the clutch
+ * torque term J_s s w_t of E_lockup restarts from here (E_lockup changes only by the jump). */
+static void set_slip(bd_block *b, bd_ctx *c, double wt, double wp, double s) {
+  if (s == b->xd[D_LSLIP]) return;
+  const double J = b->u[I_J][0] + bd_real(b, P_J_PUMP), wn = wt + s;
+  b->xd[D_E_JUMP] += 0.5 * J * (wp * wp - wn * wn) + (J * s - b->xd[D_JS]) * wt;
+  b->xd[D_LSLIP] = s;
+  b->xd[D_JS] = J * s;
+  bd_changed(c);
+}
+
 static void update(bd_block *b, bd_ctx *c) {
   const int cmd = b->u[I_LOCK][0] > 0.5;
   const double wt = b->u[I_W][0], wp = b->x[X_WP];
+  /* neutral-idle decoupling, latched (acts while unlocked) */
+  {
+    const double o = b->u[I_OPEN][0];
+    const double on = o > 0 ? (o < 1 ? o : 1) : 0; /* NaN counts as 0 */
+    if (on != b->xd[D_OPEN]) {
+      b->xd[D_OPEN] = on;
+      if (b->xd[D_MODE] != M_LOCKED) bd_changed(c);
+    }
+  }
   switch ((int)b->xd[D_MODE]) {
   case M_LOCKED:
-    if (!cmd) { /* release at once; the pump speed state starts from the common speed */
+    if (!cmd) { /* release at once; the pump speed state starts from the pump speed */
       b->xd[D_MODE] = M_OPEN;
-      b->x[X_WP] = wt;
+      b->x[X_WP] = wt + b->xd[D_LSLIP];
+      b->xd[D_E_JUMP] -= b->xd[D_JS] * wt; /* E_lockup continuous */
+      b->xd[D_LSLIP] = 0;
+      b->xd[D_JS] = 0;
       bd_changed(c);
+      return;
+    }
+    {
+      const double wpl = wt + b->xd[D_LSLIP];
+      set_slip(b, c, wt, wpl, slip_target(b, wt, wpl));
     }
     return;
   case M_OPEN:
@@ -484,12 +555,15 @@ static void update(bd_block *b, bd_ctx *c) {
   const int crossed = !isnan(prev) && prev != 0 && slip * prev <= 0;
   if (lock_capacity(b, c->t) > 0 && (crossed || fabs(slip) <= bd_real(b, P_LOCK_TOL))) {
     /* lock-up: the pump side takes the turbine speed; the kinetic energy it loses (small: the
-     * slip crossed zero within one step) is booked as lockup loss */
+     * slip crossed zero within one step) is booked as lockup loss; then the controlled slip */
     const double J = b->u[I_J][0] + bd_real(b, P_J_PUMP);
     b->xd[D_E_JUMP] += 0.5 * J * (wp * wp - wt * wt);
     b->xd[D_MODE] = M_LOCKED;
     b->x[X_WP] = wt;
     b->xd[D_SLIP] = 0;
+    b->xd[D_LSLIP] = 0;
+    b->xd[D_JS] = 0;
+    set_slip(b, c, wt, wt, slip_target(b, wt, wt));
     bd_changed(c);
     return;
   }
@@ -529,12 +603,23 @@ const bd_type bk_torque_converter = {
            "difference booked in E_lockup; lock = 0 releases it at once with the pump speed "
            "continuous. The pump loss torque (a map over input speed and, optionally, line "
            "pressure p_line; none by default) opposes the pump's rotation and fades out below "
-           "w_fade; E_pump integrates it times the pump speed.",
+           "w_fade; E_pump integrates it times the pump speed. Attach points for diagnosed "
+           "effects (doc/effects.md), read at major steps, 0 when unconnected: slip, the "
+           "controlled slip of the locked clutch (>= 0): while the clutch drives (T - "
+           "T_pumploss in the turbine's direction at the major step) the pump runs at w_t + "
+           "slip with the torque passed as above, the clutch's loss (T - T_pumploss - J_s "
+           "dw_t/dt) x slip booked in E_lockup (J_s = upstream J + J_pump, whose acceleration "
+           "torque does not cross the clutch); driven back it holds fully locked; each change moves the pump speed "
+           "(and the engine's) by the difference, the pump side's kinetic energy change booked "
+           "in E_lockup, and a release starts the pump speed state from w_t + slip. open "
+           "(0..1): while unlocked both fluid torques are multiplied by 1 - open (a "
+           "transmission that shifts to neutral at stops; 1 decouples the pump from the "
+           "turbine).",
     .in = in, .n_in = BD_COUNT(in),
     .out = out, .n_out = BD_COUNT(out),
     .params = params, .n_params = BD_COUNT(params),
     .nx = 4,
-    .nxd = 5,
+    .nxd = NXD,
     .configure = configure,
     .init = init,
     .output = output,

@@ -7,10 +7,12 @@
 
 enum { P_ROADLOAD, P_A, P_B, P_C, P_CD, P_AREA, P_RHO, P_CRR, P_MDYN, P_MSTATIC, P_V0 };
 enum { RL_ABC, RL_PHYSICAL };
-enum { I_F, I_MEQ, I_FB, I_GRADE };
-enum { O_V, O_X, O_A, O_EROAD, O_EBRAKE, O_EGRADE, O_KE, O_PE };
-enum { X_V, X_X, X_EROAD, X_EBRAKE, X_H };     /* continuous states */
-enum { D_STOPPED, D_EROAD_J, D_EBRAKE_J };     /* discrete: mode, energy booked at clamps */
+enum { I_F, I_MEQ, I_FB, I_GRADE, I_FEXT, I_MEXT };
+enum { O_V, O_X, O_A, O_EROAD, O_EBRAKE, O_EGRADE, O_KE, O_PE, O_EEXT };
+enum { X_V, X_X, X_EROAD, X_EBRAKE, X_H, X_EEXT, NX }; /* continuous states */
+/* discrete: mode, energy booked at clamps, the extra mass m_ext (latched), energy booked in
+ * E_ext when m_ext changes */
+enum { D_STOPPED, D_EROAD_J, D_EBRAKE_J, D_MEXT, D_EEXT_J, NXD };
 
 static const bd_port_desc in[] = {
     {"F", 1, BD_FT, "N", "tractive force from the tire"},
@@ -20,21 +22,29 @@ static const bd_port_desc in[] = {
      "friction brake capacity: opposes motion up to this force (negative counts as 0)"},
     {"grade", 1, BD_FT | BD_OPTIONAL, "rad",
      "road angle, positive uphill (a grade of p % is atan(p/100)); 0 if unconnected"},
+    {"F_ext", 1, BD_FT | BD_OPTIONAL, "N",
+     "extra force resisting motion (positive opposes forward motion; at rest it only resists); "
+     "only the output a reads it directly; 0 if unconnected"},
+    {"m_ext", 1, BD_OPTIONAL, "kg",
+     "extra translating mass (a test mass unlike m_dyn) in the inertia and KE, m_dyn + m_ext "
+     "> 0 (read at major steps; 0 if unconnected)"},
 };
 static const bd_port_desc out[] = {
     {"v", 1, 0, "m/s", "vehicle speed (>= 0), sent upstream to the tire", BD_DEPS(0)},
     {"x", 1, 0, "m", "distance travelled", BD_DEPS(0)},
     {"a", 1, 0, "m/s^2", "acceleration dv/dt (0 while held at standstill)",
-     BD_DEPS(BD_IN(I_F) | BD_IN(I_MEQ) | BD_IN(I_FB) | BD_IN(I_GRADE))},
+     BD_DEPS(BD_IN(I_F) | BD_IN(I_MEQ) | BD_IN(I_FB) | BD_IN(I_GRADE) | BD_IN(I_FEXT))},
     {"E_road", 1, 0, "J", "work done against the road load", BD_DEPS(BD_IN(I_MEQ) | BD_IN(I_FB))},
     {"E_brake", 1, 0, "J", "energy dissipated by the friction brakes",
      BD_DEPS(BD_IN(I_MEQ) | BD_IN(I_FB))},
     {"E_grade", 1, 0, "J", "work done against the grade, m_static*g*(height gained); the same "
      "energy as PE (an audit uses one of them)", BD_DEPS(0)},
-    {"KE", 1, 0, "J", "translational kinetic energy m_dyn*v^2/2 (rotating inertias report their own)",
-     BD_DEPS(0)},
+    {"KE", 1, 0, "J", "translational kinetic energy (m_dyn + m_ext)*v^2/2 (rotating inertias "
+     "report their own)", BD_DEPS(0)},
     {"PE", 1, 0, "J", "potential energy gained since the start, m_static*g*(height gained)",
      BD_DEPS(0)},
+    {"E_ext", 1, 0, "J", "work done against F_ext (less the kinetic energy a change of m_ext adds "
+     "while moving)", BD_DEPS(0)},
 };
 static const bd_param_desc params[] = {
     {"roadload", BD_ENUM, NULL, "abc", "road load model: abc (coastdown target A + B*v + C*v^2, "
@@ -86,9 +96,10 @@ static int configure(bd_block *b, bd_err *e) {
 static void init(bd_block *b, bd_ctx *c) {
   (void)c;
   b->x[X_V] = bd_real(b, P_V0);
-  b->x[X_X] = b->x[X_EROAD] = b->x[X_EBRAKE] = b->x[X_H] = 0;
+  b->x[X_X] = b->x[X_EROAD] = b->x[X_EBRAKE] = b->x[X_H] = b->x[X_EEXT] = 0;
   b->xd[D_STOPPED] = b->x[X_V] > 0 ? 0 : 1;
   b->xd[D_EROAD_J] = b->xd[D_EBRAKE_J] = 0;
+  b->xd[D_MEXT] = b->xd[D_EEXT_J] = 0;
 }
 
 /* road load at speed v (>= 0 in use; the formula is smooth through 0 for the last step of a stop) */
@@ -100,12 +111,18 @@ static double road(const bd_block *b, double v, double grade) {
 
 static double brake_cap(const bd_block *b) { return bd_fmax(b->u[I_FB][0], 0.0); }
 
+/* the extra resisting force F_ext, as given (signed) */
+static double f_ext(const bd_block *b) { return b->u[I_FEXT][0]; }
+
+/* the translating mass m_dyn + m_ext (m_ext latched at major steps) */
+static double m_trans(const bd_block *b) { return bd_real(b, P_MDYN) + b->xd[D_MEXT]; }
+
 /* the drive side: tractive force less the grade force */
 static double drive(const bd_block *b) {
   return b->u[I_F][0] - m_static(b) * G_N * sin(b->u[I_GRADE][0]);
 }
 
-static double total_mass(const bd_block *b) { return bd_real(b, P_MDYN) + b->u[I_MEQ][0]; }
+static double total_mass(const bd_block *b) { return bd_real(b, P_MDYN) + b->u[I_MEQ][0] + b->xd[D_MEXT]; }
 
 /* Kinetic energy that the clamp v -> 0 at the next update removes (the state dips below 0 in
  * the last step of a stop), and where it goes: the brakes if they are applied, else road load. */
@@ -117,7 +134,7 @@ static double pending(const bd_block *b) {
 static double accel(const bd_block *b) {
   if (b->xd[D_STOPPED] != 0) return 0;
   const double v = b->x[X_V], g = b->u[I_GRADE][0];
-  return (drive(b) - road(b, v, g) - brake_cap(b)) / total_mass(b);
+  return (drive(b) - road(b, v, g) - brake_cap(b) - f_ext(b)) / total_mass(b);
 }
 
 static void output(bd_block *b, bd_ctx *c) {
@@ -131,14 +148,15 @@ static void output(bd_block *b, bd_ctx *c) {
   b->y[O_EROAD][0] = b->x[X_EROAD] + b->xd[D_EROAD_J] + (to_brake ? 0 : p);
   b->y[O_EBRAKE][0] = b->x[X_EBRAKE] + b->xd[D_EBRAKE_J] + (to_brake ? p : 0);
   b->y[O_EGRADE][0] = ms * G_N * b->x[X_H];
-  b->y[O_KE][0] = 0.5 * bd_real(b, P_MDYN) * v * v;
+  b->y[O_KE][0] = 0.5 * m_trans(b) * v * v;
   b->y[O_PE][0] = ms * G_N * b->x[X_H];
+  b->y[O_EEXT][0] = b->x[X_EEXT] + b->xd[D_EEXT_J];
 }
 
 static void derivatives(bd_block *b, bd_ctx *c) {
   const double M = total_mass(b);
   if (!(M > 0)) {
-    bd_fail(c, b, "total mass m_dyn + m_eq is %g kg; it must be > 0", M);
+    bd_fail(c, b, "total mass m_dyn + m_eq + m_ext is %g kg; it must be > 0", M);
     return;
   }
   if (b->xd[D_STOPPED] != 0) {
@@ -146,19 +164,22 @@ static void derivatives(bd_block *b, bd_ctx *c) {
     return;
   }
   const double v = b->x[X_V], g = b->u[I_GRADE][0];
-  const double Fr = road(b, v, g), Fb = brake_cap(b);
-  b->dx[X_V] = (drive(b) - Fr - Fb) / M;
+  const double Fr = road(b, v, g), Fb = brake_cap(b), Fe = f_ext(b);
+  b->dx[X_V] = (drive(b) - Fr - Fb - Fe) / M;
   b->dx[X_X] = v;
   b->dx[X_EROAD] = Fr * v;
   b->dx[X_EBRAKE] = Fb * v;
   b->dx[X_H] = v * sin(g);
+  b->dx[X_EEXT] = Fe * v;
 }
 
 /* Standstill is a mode: held (dv/dt = 0, no work done) while the drive side cannot overcome
- * the static resistance (road load at 0 plus the brake capacity); moving otherwise. */
+ * the static resistance (road load at 0, the brake capacity and a positive F_ext: like the
+ * road load, F_ext never pushes a vehicle at rest); moving otherwise. m_ext is latched here,
+ * after the clamp (a change while moving books the kinetic energy it adds in E_ext). */
 static void update(bd_block *b, bd_ctx *c) {
   const double g = b->u[I_GRADE][0];
-  const int breakaway = drive(b) > road(b, 0, g) + brake_cap(b);
+  const int breakaway = drive(b) > road(b, 0, g) + brake_cap(b) + bd_fmax(f_ext(b), 0.0);
   double stopped = b->xd[D_STOPPED];
   if (b->x[X_V] < 0) { /* the last step of a stop overshot: clamp and book what it removes */
     const double p = pending(b);
@@ -177,6 +198,17 @@ static void update(bd_block *b, bd_ctx *c) {
     b->xd[D_STOPPED] = stopped;
     bd_changed(c);
   }
+  const double me = b->u[I_MEXT][0];
+  if (me != b->xd[D_MEXT]) {
+    if (!(bd_real(b, P_MDYN) + me > 0) || !isfinite(me)) {
+      bd_fail(c, b, "m_dyn + m_ext is %g + %g kg; it must be > 0", bd_real(b, P_MDYN), me);
+      return;
+    }
+    const double v = bd_fmax(b->x[X_V], 0.0);
+    b->xd[D_EEXT_J] -= 0.5 * (me - b->xd[D_MEXT]) * v * v;
+    b->xd[D_MEXT] = me;
+    bd_changed(c);
+  }
 }
 
 const bd_type bk_vehicle_body = {
@@ -184,7 +216,8 @@ const bd_type bk_vehicle_body = {
     .category = "powertrain",
     .summary = "vehicle speed integrator with road load, brakes, grade and standstill",
     .doc = "The terminal speed integrator of the driveline (paper 'Vehicle Subsystem'): "
-           "(m_dyn + m_eq) dv/dt = F - F_road(v) - F_brake - m_static*g*sin(grade), with "
+           "(m_dyn + m_ext + m_eq) dv/dt = F - F_road(v) - F_brake - F_ext - "
+           "m_static*g*sin(grade), with "
            "F_road = A + B*v + C*v^2 (roadload abc: coastdown targets, which already contain "
            "rolling resistance and axle spin losses) or rho/2*Cd*area*v^2 + "
            "Crr*m_static*g*cos(grade) (roadload physical). m_dyn is the translational "
@@ -196,19 +229,30 @@ const bd_type bk_vehicle_body = {
            "grade force does not exceed the static resistance (road load at v = 0 plus the "
            "brake capacity), so brakes and road load resist only as much as needed and do no "
            "work at v = 0; a stop ends by clamping v to 0 at the major step after the speed "
-           "crosses zero, the small kinetic energy of the overshoot ((m_dyn + m_eq)*v^2/2) "
+           "crosses zero, the small kinetic energy of the overshoot ((m_dyn + m_ext + m_eq)*v^2/2) "
            "being booked to E_brake when the brakes are applied, else to E_road (outputs "
            "include it from the step where it occurs). F_brake is a capacity: while moving the "
            "brakes apply it against the motion. Energies integrate F_road*v, F_brake*v and "
            "m_static*g*sin(grade)*v; E_grade and PE are the same energy (work against the "
-           "grade = potential energy gained), so an audit uses one of them. KE is m_dyn*v^2/2 "
-           "only: the rotating inertias behind m_eq report their own kinetic energy (the "
-           "driveline blocks and the tire's wheel inertia), so nothing is counted twice.",
+           "grade = potential energy gained), so an audit uses one of them. KE is "
+           "(m_dyn + m_ext)*v^2/2 only: the rotating inertias behind m_eq report their own kinetic energy (the "
+           "driveline blocks and the tire's wheel inertia), so nothing is counted twice. "
+           "Attach points for diagnosed effects (doc/effects.md), 0 when unconnected: F_ext, "
+           "an extra force resisting motion (positive against forward motion), subtracted in "
+           "the equation of motion, its work F_ext*v integrated in E_ext; at standstill it "
+           "counts like the road load, a positive F_ext adding to the static resistance and a "
+           "negative one not starting the vehicle; only a reads it directly (the speed, "
+           "distance and energies do not, so an effect may compute it from them). m_ext, an "
+           "extra translating mass (a test mass unlike m_dyn; not in m_static), read at major "
+           "steps: it adds to the inertia of the equation of motion and to KE = (m_dyn + "
+           "m_ext)*v^2/2; a change while moving books the kinetic energy it adds, with a minus "
+           "sign, in E_ext so the audit closes; m_dyn + m_ext <= 0 stops the run with an "
+           "error.",
     .in = in, .n_in = BD_COUNT(in),
     .out = out, .n_out = BD_COUNT(out),
     .params = params, .n_params = BD_COUNT(params),
-    .nx = 5,
-    .nxd = 3,
+    .nx = NX,
+    .nxd = NXD,
     .configure = configure,
     .init = init,
     .output = output,

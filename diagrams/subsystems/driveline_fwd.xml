@@ -15,6 +15,7 @@
   <inport name="T" unit="N*m"/>
   <inport name="J" unit="kg*m^2"/>
   <inport name="v" unit="m/s"/>
+  <inport name="slip_gain" default="0"/>            <!-- attach point for diagnosed effects (doc/effects.md): tire slip x (1 + slip_gain) -->
   <outport name="F" unit="N"/>
   <outport name="m_eq" unit="kg"/>
   <outport name="w" unit="rad/s"/>       <!-- transmission output speed -->
@@ -39,6 +40,7 @@
   <wire from="final_drive.J" to="tire.J"/>
   <wire from="tire.w" to="final_drive.w"/>
   <wire from="v" to="tire.v"/>
+  <wire from="slip_gain" to="tire.slip_gain"/>
   <wire from="tire.F" to="F"/>
   <wire from="tire.m_eq" to="m_eq"/>
   <wire from="final_drive.E_loss" to="E_final_drive"/>

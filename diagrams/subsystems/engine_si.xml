@@ -7,7 +7,8 @@
     DFCO, transient and torque-reduction fuelling) loaded by the accessories and the alternator
     of electrical_conventional.xml. Speed w comes from downstream (the torque converter's pump);
     torque T and inertia J go downstream. regen is the alternator-regen event flag (used by the
-    future electrical vintage).
+    future electrical vintage). The inports with default="0" are attach points for diagnosed
+    effects (doc/effects.md): unconnected they read 0 and change nothing.
   </description>
   <param name="map" value="../../data/engines/2018_Toyota_2.5L_A25A-FKS_map.csv"/>
   <param name="scale" value="1"/>                    <!-- proportional resizing of the map (engine block) -->
@@ -22,6 +23,11 @@
   <inport name="pedal"/>
   <inport name="T_red" unit="N*m"/>
   <inport name="regen"/>
+  <!-- attach points for diagnosed effects (doc/effects.md); 0 when unconnected -->
+  <inport name="fuel_adj" default="0"/>             <!-- fuel correction: fuel x (1 + fuel_adj) -->
+  <inport name="T_load" unit="N*m" default="0"/>    <!-- extra load torque on the crankshaft, added to T_acc -->
+  <inport name="dfco_dw" unit="rad/s" default="0"/> <!-- offset of the DFCO enable and exit speeds -->
+  <inport name="dfco_dt" unit="s" default="0"/>     <!-- offset of the DFCO delay -->
   <outport name="T" unit="N*m"/>
   <outport name="J" unit="kg*m^2"/>
   <outport name="T_brake" unit="N*m"/>
@@ -37,6 +43,11 @@
   <outport name="E_acc_elec" unit="J"/>
   <outport name="E_acc_mech" unit="J"/>
   <outport name="E_starter" unit="J"/>
+  <!-- signals diagnosed effects read, and the work of T_load for the audit's effects line -->
+  <outport name="fuel" unit="kg/s"/>
+  <outport name="dfco"/>
+  <outport name="running"/>
+  <outport name="E_load" unit="J"/>                 <!-- integral of T_load x w -->
 
   <block name="engine" type="engine">
     <param name="map" ref="map"/>
@@ -57,7 +68,19 @@
   <wire from="T_red" to="engine.T_red"/>
   <wire from="regen" to="electrical.regen"/>
   <wire from="no_crank" to="electrical.crank"/>
-  <wire from="electrical.T_acc" to="engine.T_acc"/>
+  <!-- the crank load: the electrical system's T_acc plus the extra T_load -->
+  <block name="crank_load" type="sum"/>
+  <wire from="electrical.T_acc" to="crank_load.u1"/>
+  <wire from="T_load" to="crank_load.u2"/>
+  <wire from="crank_load" to="engine.T_acc"/>
+  <block name="load_power" type="product"/>
+  <block name="load_work" type="integrator"/>
+  <wire from="T_load" to="load_power.u1"/>
+  <wire from="w" to="load_power.u2"/>
+  <wire from="load_power" to="load_work"/>
+  <wire from="fuel_adj" to="engine.fuel_adj"/>
+  <wire from="dfco_dw" to="engine.dfco_dw"/>
+  <wire from="dfco_dt" to="engine.dfco_dt"/>
 
   <wire from="engine.T" to="T"/>
   <wire from="engine.J" to="J"/>
@@ -74,4 +97,8 @@
   <wire from="electrical.E_acc_elec" to="E_acc_elec"/>
   <wire from="electrical.E_acc_mech" to="E_acc_mech"/>
   <wire from="electrical.E_starter" to="E_starter"/>
+  <wire from="engine.fuel" to="fuel"/>
+  <wire from="engine.dfco" to="dfco"/>
+  <wire from="engine.running" to="running"/>
+  <wire from="load_work" to="E_load"/>
 </diagram>

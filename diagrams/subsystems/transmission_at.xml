@@ -48,6 +48,11 @@
   <inport name="F_dem" unit="N"/>        <!-- the driver's tractive force demand -->
   <inport name="T_max" unit="N*m"/>      <!-- engine torque at full and released accelerator -->
   <inport name="T_min" unit="N*m"/>
+  <!-- attach points for diagnosed effects (doc/effects.md); 0 when unconnected -->
+  <inport name="tc_slip" unit="rad/s" default="0"/> <!-- controlled slip of the locked converter clutch -->
+  <inport name="tc_open" default="0"/>              <!-- neutral idle: converter fluid torques x (1 - tc_open) while unlocked -->
+  <inport name="shift_dw" unit="rad/s" default="0"/> <!-- offset of ALPHAshift's minimum-speed limits -->
+  <inport name="T_drag" unit="N*m" default="0"/>    <!-- extra gearbox drag at its input, booked as spin loss -->
   <outport name="T" unit="N*m"/>
   <outport name="J" unit="kg*m^2"/>
   <outport name="w" unit="rad/s"/>       <!-- pump (engine) speed -->
@@ -61,6 +66,7 @@
   <outport name="KE" unit="J"/>
   <outport name="F_max" unit="N"/>       <!-- tractive force at full / released accelerator in the commanded gear -->
   <outport name="F_min" unit="N"/>
+  <outport name="w_turbine" unit="rad/s"/>          <!-- gearbox input (converter turbine) speed, for diagnosed effects -->
 
   <block name="converter" type="torque_converter">
     <param name="file" ref="converter"/>
@@ -114,6 +120,11 @@
   <wire from="gearbox.J" to="J"/>
   <wire from="gearbox.T_red" to="T_red"/>
   <wire from="converter.locked" to="locked"/>
+  <wire from="gearbox.w" to="w_turbine"/>
+  <wire from="tc_slip" to="converter.slip"/>
+  <wire from="tc_open" to="converter.open"/>
+  <wire from="shift_dw" to="shift.dw"/>
+  <wire from="T_drag" to="gearbox.T_drag"/>
 
   <!-- tractive capability for the driver: engine torque x converter torque ratio x gear ratio
        x final drive / radius in the commanded gear (losses left out) -->

@@ -13,7 +13,36 @@
     engine_max_torque; electrical_vintage, electrical_load, battery_SOC0; ratios, final_drive,
     radius, vintage, spin0, spin1. To swap a component, copy this file and change the
     subsystem it instantiates (or edit a subsystem file); `alphasim dot` draws the result.
+    The inports are attach points for diagnosed effects (doc/effects.md, `alphasim diagnose`):
+    each has default="0", so a vehicle that leaves them unconnected runs exactly as without
+    them; the extra outports are the signals effects read (doc/vehicle-model.md).
   </description>
+
+  <!-- attach points for diagnosed effects (doc/effects.md); each reads 0 when unconnected -->
+  <inport name="fuel_adj" default="0"/>              <!-- fuel correction: engine fuel x (1 + fuel_adj) -->
+  <inport name="T_load" unit="N*m" default="0"/>     <!-- extra load torque on the crankshaft (added to the accessories' T_acc; its work goes to audit.effects) -->
+  <inport name="F_road" unit="N" default="0"/>       <!-- extra force resisting motion (vehicle_body F_ext; its work goes to audit.effects) -->
+  <inport name="m_extra" unit="kg" default="0"/>     <!-- extra translating mass (a test mass unlike etw) -->
+  <inport name="grade" unit="rad" default="0"/>      <!-- road grade added to the chassis's grade parameter -->
+  <inport name="tc_slip" unit="rad/s" default="0"/>  <!-- controlled slip of the locked converter clutch -->
+  <inport name="tc_open" default="0"/>               <!-- neutral idle: converter decoupling 0..1 while unlocked -->
+  <inport name="shift_dw" unit="rad/s" default="0"/> <!-- offset of ALPHAshift's minimum-speed limits (shift points) -->
+  <inport name="dfco_dw" unit="rad/s" default="0"/>  <!-- offset of the DFCO enable and exit speeds -->
+  <inport name="dfco_dt" unit="s" default="0"/>      <!-- offset of the DFCO delay -->
+  <inport name="slip_gain" default="0"/>             <!-- tire slip x (1 + slip_gain) -->
+  <inport name="T_drag" unit="N*m" default="0"/>     <!-- extra gearbox drag at its input (spin loss) -->
+  <wire from="fuel_adj" to="engine.fuel_adj"/>
+  <wire from="T_load" to="engine.T_load"/>
+  <wire from="dfco_dw" to="engine.dfco_dw"/>
+  <wire from="dfco_dt" to="engine.dfco_dt"/>
+  <wire from="F_road" to="chassis.F_road"/>
+  <wire from="m_extra" to="chassis.m_extra"/>
+  <wire from="grade" to="chassis.grade"/>
+  <wire from="tc_slip" to="transmission.tc_slip"/>
+  <wire from="tc_open" to="transmission.tc_open"/>
+  <wire from="shift_dw" to="transmission.shift_dw"/>
+  <wire from="T_drag" to="transmission.T_drag"/>
+  <wire from="slip_gain" to="driveline.slip_gain"/>
 
   <!-- what a vehicle file logs (the names alphasim plot expects) -->
   <outport name="v_target" unit="m/s"/>
@@ -34,6 +63,19 @@
   <wire from="engine.T_brake" to="T_engine"/>
   <wire from="driver.accel" to="accel"/>
   <wire from="driver.brake" to="brake"/>
+  <!-- what diagnosed effects read (doc/effects.md) -->
+  <outport name="fuel" unit="kg/s"/>                 <!-- engine fuel rate -->
+  <outport name="dfco"/>                             <!-- 1 while fuel is cut -->
+  <outport name="running"/>                          <!-- 1 while the engine fires -->
+  <outport name="a" unit="m/s^2"/>                   <!-- vehicle acceleration -->
+  <outport name="w_turbine" unit="rad/s"/>           <!-- gearbox input (converter turbine) speed -->
+  <outport name="E_brake" unit="J"/>                 <!-- engine brake work (energy-based warm-up) -->
+  <wire from="engine.fuel" to="fuel"/>
+  <wire from="engine.dfco" to="dfco"/>
+  <wire from="engine.running" to="running"/>
+  <wire from="chassis.a" to="a"/>
+  <wire from="transmission.w_turbine" to="w_turbine"/>
+  <wire from="engine.E_brake" to="E_brake"/>
 
   <subsystem name="driver" src="../subsystems/driver_cycle.xml">
     <param name="cycle" ref="cycle"/>
@@ -136,4 +178,9 @@
   <wire from="transmission.KE" to="ke_rotating.u2"/>
   <wire from="driveline.KE" to="ke_rotating.u3"/>
   <wire from="ke_rotating" to="audit.ke_rotating"/>
+  <!-- energy of the effect ports no other line holds: T_load's work and F_road's work -->
+  <block name="effects" type="sum"/>
+  <wire from="engine.E_load" to="effects.u1"/>
+  <wire from="chassis.E_ext" to="effects.u2"/>
+  <wire from="effects" to="audit.effects"/>
 </diagram>

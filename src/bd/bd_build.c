@@ -81,6 +81,9 @@ typedef struct proxy {
   const char *decl_file;     /* the <inport>/<outport> element */
   int decl_line;
   int width;                 /* declared width (0: any) */
+  const char *def;           /* inport default="..." (NULL: none) */
+  scope *def_scope;          /* the instance's scope, where the default is evaluated */
+  int sub;                   /* the instance's subsystem index (for its implicit block) */
 } proxy;
 
 typedef struct plog {
@@ -796,9 +799,12 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
         P->decl_file = def->file;
         P->decl_line = dp->line;
         P->width = dp->width;
+        P->def = isin ? dp->def : NULL;
+        P->def_scope = cs;
       }
       int si = add_sub(B, path, def->file, sub, e);
       if (si < 0) goto done;
+      for (int p = first; p < first + def->ninports; p++) B->px[p].sub = si;
       if (instantiate(B, def, cs, cprefix, first, si, depth + 1, e)) goto done;
       tab[k++] = (name_ent){in->name, 1, first, def, in->file, in->line};
     }
@@ -866,6 +872,98 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
 done:
   free(tab);
   return rc;
+}
+
+/* ---- inport defaults ---------------------------------------------------------------------- */
+
+static int idef_sizes(bd_block *b, bd_err *e) {
+  (void)e;
+  b->out[0].width = bd_vector_len(b, 0);
+  return 0;
+}
+
+static void idef_output(bd_block *b, bd_ctx *c) {
+  (void)c;
+  const double *v = bd_vector(b, 0);
+  for (int i = 0; i < b->out[0].width; i++) b->y[0][i] = v[i];
+}
+
+static const bd_port_desc idef_out[] = {{"y", BD_DYN, 0, NULL, "the default value"}};
+static const bd_param_desc idef_params[] = {
+    {"value", BD_VECTOR, "*", NULL, "the default, broadcast to the inport's width (its text, as "
+     "written, in the value's s)", NULL, 0, 0},
+};
+
+const bd_type bd_type_inport_default = {
+    .name = "inport_default",
+    .category = "source",
+    .summary = "the constant an unconnected subsystem inport with a default reads (implicit)",
+    .doc = "Made by the runtime, not written in diagrams: a subsystem instance that leaves an "
+           "<inport default=\"...\"> unconnected gets one of these at the <inport>'s file:line, "
+           "path INSTANCE/PORT, inside the instance.",
+    .out = idef_out, .n_out = 1,
+    .params = idef_params, .n_params = 1,
+    .flags = BD_TYPE_CONST,
+    .sizes = idef_sizes,
+    .output = idef_output,
+};
+
+/* Every subsystem inport with a default: evaluate it (in the instance's scope, one number,
+ * checked for every instance); where the instance leaves the inport unconnected, an implicit
+ * constant source (bd_type_inport_default) drives it. */
+static int add_inport_defaults(builder *B, bd_err *e) {
+  bd_model *m = B->m;
+  for (int i = 0; i < B->npx; i++) {
+    if (!B->px[i].is_in || !B->px[i].def) continue;
+    const proxy *P = &B->px[i];
+    char what[320];
+    snprintf(what, sizeof what, "subsystem '%s': inport '%s': default", P->inst_path, P->port);
+    bd_vec v = {0};
+    if (eval_numeric(P->def_scope, P->def, NULL, P->decl_file, P->decl_line, what, &v, e))
+      return -1;
+    if (v.n != 1) {
+      const int n = v.n;
+      bd_vec_free(&v);
+      return bd_err_set(e, P->decl_file, P->decl_line, "%s: expects one number, got %d", what, n);
+    }
+    const double x = v.v[0];
+    bd_vec_free(&v);
+    if (P->drv.kind) continue; /* connected: the wire counts */
+    const int bi = add_block(B, e);
+    if (bi < 0) return -1;
+    bd_block *b = &m->blocks[bi];
+    P = &B->px[i];
+    m->sub_of[bi] = P->sub;
+    b->type = &bd_type_inport_default;
+    b->name = P->port;
+    b->path = pool_printf(B->pool, "%s/%s", P->inst_path, P->port);
+    b->file = P->decl_file;
+    b->line = P->decl_line;
+    b->index = bi;
+    b->model = m;
+    const int w = P->width > 0 ? P->width : 1;
+    b->prm = calloc(2, sizeof(bd_value));
+    B->in_terms[bi] = calloc(1, sizeof(term));
+    B->in_file[bi] = calloc(1, sizeof(char *));
+    B->in_line[bi] = calloc(1, sizeof(int));
+    if (!b->path || !b->prm || !B->in_terms[bi] || !B->in_file[bi] || !B->in_line[bi])
+      return bd_err_set(e, P->decl_file, P->decl_line, "out of memory");
+    bd_value *pv = &b->prm[0];
+    pv->v = malloc(sizeof(double) * (size_t)w);
+    pv->s = strdup(P->def);
+    if (!pv->v || !pv->s) return bd_err_set(e, P->decl_file, P->decl_line, "out of memory");
+    for (int k = 0; k < w; k++) pv->v[k] = x;
+    pv->n = w;
+    pv->rows = 1;
+    pv->given = 1;
+    pv->file = P->decl_file;
+    pv->line = P->decl_line;
+    if (bd_block_set_ports(b, 0, 1, e)) return -1;
+    B->px[i].drv = (term){1, bi, 0};
+    B->px[i].drv_file = P->decl_file;
+    B->px[i].drv_line = P->decl_line;
+  }
+  return 0;
 }
 
 /* Follow proxies to a block output. */
@@ -1006,6 +1104,7 @@ int bd_build(bd_model *m, bd_err *e) {
   m->nscopes_ = B.nscopes;
   if (bd_solver_settings(m, e)) goto done;
   if (instantiate(&B, root, rs, "", -1, -1, 0, e)) goto done;
+  if (add_inport_defaults(&B, e)) goto done;
   /* resolve connections */
   for (int bi = 0; bi < m->nblocks; bi++) {
     bd_block *b = &m->blocks[bi];

@@ -276,8 +276,15 @@ static int graph_build(const bd_model *m, graph *g, bd_err *e) {
       for (int p = 0; p < b->n_out; p++) g->pnode[pk + p] = n;
       n++;
     } else {
+      /* the inputs that can order the block: wired, and not to a block computed once per run
+       * before the passes (BD_TYPE_CONST: a constant, an inport default); outputs whose
+       * dependency sets differ only in others share a node */
+      unsigned live = 0;
+      for (int i = 0; i < b->n_in && i < 31; i++)
+        if (b->conn[i].blk >= 0 && !(m->blocks[b->conn[i].blk].type->flags & BD_TYPE_CONST))
+          live |= 1u << i;
       for (int p = 0; p < b->n_out; p++) {
-        unsigned mk = port_mask(&b->out[p]);
+        unsigned mk = port_mask(&b->out[p]) & live;
         int found = -1;
         for (int q = g->first[bi]; q < n; q++)
           if (g->mask[q] == mk) found = q;
@@ -304,6 +311,7 @@ static int graph_build(const bd_model *m, graph *g, bd_err *e) {
       const bd_block *b = &m->blocks[bi];
       for (int i = 0; i < b->n_in; i++) {
         if (!(b->in[i].flags & BD_FT) || b->conn[i].blk < 0) continue;
+        if (m->blocks[b->conn[i].blk].type->flags & BD_TYPE_CONST) continue; /* final first */
         int src = g->pnode[g->pfirst[b->conn[i].blk] + b->conn[i].port];
         for (int q = g->first[bi]; q < g->first[bi + 1]; q++) {
           if (!covers(g->mask[q], i)) continue;

@@ -34,6 +34,7 @@ static const struct {
     {"electrical", "#c5cae9"}, /* indigo */
     {"vehicle", "#b3e5fc"},    /* light blue */
     {"driver", "#f0f4c3"},     /* lime */
+    {"effect", "#ffb74d"},     /* strong orange: effects added by alphasim diagnose */
 };
 #define FILL_DEFAULT "#ffffff"   /* categories not in the palette */
 #define BORDER "#546e7a"         /* block outline */
@@ -41,6 +42,7 @@ static const struct {
 #define EDGE "#455a64"
 #define LOOP "#d50000"           /* algebraic-loop members, open inputs */
 #define OPEN_FILL "#ffcdd2"      /* an unconnected input port */
+#define EFFECT "#e65100"         /* border of an effect block (category "effect") */
 #define FONT "Helvetica"
 
 /* Cluster fills by nesting depth. */
@@ -159,6 +161,7 @@ typedef struct drawing {
   sbuf sb;              /* scratch text */
   int nloop;            /* blocks in algebraic loops */
   int nopen;            /* unconnected required inputs */
+  int neffect;          /* effect blocks (category "effect") */
 } drawing;
 
 /* cgraph takes char * for text it does not modify. */
@@ -175,6 +178,11 @@ static int set_html(drawing *d, void *obj, const char *name, const char *html) {
   int rc = agxset(obj, sym, h);
   agstrfree(d->g, h);
   return rc;
+}
+
+/* An effect block: one that alphasim diagnose inserts (blocks/effects/, category "effect"). */
+static int is_effect(const bd_block *b) {
+  return b->type->category && !strcmp(b->type->category, "effect");
 }
 
 static int is_open(const bd_block *b, int i) {
@@ -197,20 +205,44 @@ static void port_cells(drawing *d, const bd_block *b, int out) {
   sb_printf(s, "</TABLE></TD>");
 }
 
+/* The implicit source of an unconnected inport with a default: a small "name = default" tag
+ * inside the instance's cluster. */
+static int add_default_node(drawing *d, const bd_block *b, Agnode_t *n) {
+  sbuf *s = &d->sb;
+  sb_reset(s);
+  sb_printf(s,
+            "<TABLE BORDER=\"1\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"1\" "
+            "STYLE=\"ROUNDED\" COLOR=\"%s\" BGCOLOR=\"%s\"><TR><TD PORT=\"o0\">"
+            "<FONT POINT-SIZE=\"8\" COLOR=\"%s\">",
+            TEXT_DIM, fill_of(b->type->category), TEXT_DIM);
+  sb_html(s, d->o->flat ? b->path : b->name);
+  sb_printf(s, " = ");
+  sb_html(s, b->prm[0].s);
+  sb_printf(s, "</FONT></TD></TR></TABLE>");
+  if (s->oom || set_html(d, n, "label", s->s)) return -1;
+  sb_reset(s);
+  sb_printf(s, "%s: inport left unconnected, reads its default %s (%s:%d)", b->path,
+            b->prm[0].s, b->file, b->line);
+  return s->oom || set(n, "tooltip", s->s) ? -1 : 0;
+}
+
 static int add_node(drawing *d, int bi) {
   const bd_model *m = d->m;
   const bd_block *b = &m->blocks[bi];
   int loop = bd_model_in_loop(m, bi);
+  int effect = is_effect(b);
   Agraph_t *parent = d->cluster && m->sub_of[bi] >= 0 ? d->cluster[m->sub_of[bi]] : d->g;
   Agnode_t *n = agnode(parent, (char *)b->path, 1);
   if (!n) return -1;
   d->node[bi] = n;
+  if (b->type == &bd_type_inport_default) return add_default_node(d, b, n);
   sbuf *s = &d->sb;
   sb_reset(s);
   sb_printf(s,
             "<TABLE BORDER=\"%d\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"2\" "
             "STYLE=\"ROUNDED\" COLOR=\"%s\" BGCOLOR=\"%s\"><TR>",
-            loop ? 3 : 1, loop ? LOOP : BORDER, fill_of(b->type->category));
+            loop || effect ? 3 : 1, loop ? LOOP : effect ? EFFECT : BORDER,
+            fill_of(b->type->category));
   if (b->n_in) port_cells(d, b, 0);
   sb_printf(s, "<TD CELLPADDING=\"3\"><B>%s", loop ? "<FONT COLOR=\"" LOOP "\">" : "");
   sb_html(s, d->o->flat ? b->path : b->name);
@@ -222,11 +254,12 @@ static int add_node(drawing *d, int bi) {
   sb_printf(s, "</TR></TABLE>");
   if (s->oom || set_html(d, n, "label", s->s)) return -1;
   sb_reset(s);
-  sb_printf(s, "%s (%s, %s) %s:%d%s", b->path, b->type->name,
+  sb_printf(s, "%s (%s, %s) %s:%d%s%s", b->path, b->type->name,
             b->type->category ? b->type->category : "-", b->file, b->line,
-            loop ? ": in an algebraic loop" : "");
+            effect ? ": effect block" : "", loop ? ": in an algebraic loop" : "");
   if (s->oom || set(n, "tooltip", s->s)) return -1;
   if (loop) d->nloop++;
+  if (effect) d->neffect++;
   for (int i = 0; i < b->n_in; i++)
     if (is_open(b, i)) d->nopen++;
   return 0;
@@ -320,7 +353,7 @@ static int graph_attrs(drawing *d) {
   return 0;
 }
 
-/* The title: diagram name, file, and what the red marks mean. */
+/* The title: diagram name, file, and what the red (and orange) marks mean. */
 static int title(drawing *d) {
   const bd_model *m = d->m;
   sbuf *s = &d->sb;
@@ -336,7 +369,11 @@ static int title(drawing *d) {
   if (d->nopen)
     sb_printf(s, "<BR ALIGN=\"LEFT\"/><FONT COLOR=\"" LOOP "\">%d unconnected input%s "
               "(red ports)</FONT>", d->nopen, d->nopen == 1 ? "" : "s");
-  if (d->nloop || d->nopen) sb_printf(s, "<BR ALIGN=\"LEFT\"/>"); /* left-aligns the last line */
+  if (d->neffect)
+    sb_printf(s, "<BR ALIGN=\"LEFT\"/><FONT COLOR=\"" EFFECT "\">%d effect block%s (orange "
+              "border)</FONT>", d->neffect, d->neffect == 1 ? "" : "s");
+  if (d->nloop || d->nopen || d->neffect)
+    sb_printf(s, "<BR ALIGN=\"LEFT\"/>"); /* left-aligns the last line */
   return s->oom ? -1 : set_html(d, d->g, "label", s->s);
 }
 

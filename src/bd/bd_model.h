@@ -121,6 +121,11 @@ struct bd_model {
   int npool_;
 };
 
+/* bd_build.c: the type of the implicit constant source that drives an unconnected subsystem
+ * inport with a default (not in any registry; bd_dot.c draws it as a small value node). Its
+ * parameter 0 holds the value and, in .s, the default's text. */
+extern const bd_type bd_type_inport_default;
+
 /* bd_build.c: instantiate the netlist into m->blocks with connections. Returns 0, -1 on error,
  * or 1 with opts.keep_on_error when inputs are left open: the model is complete (it can be
  * compiled and drawn) and e holds the first open input. */

@@ -77,7 +77,48 @@ static const char *find_doctype(const char *p) {
   return NULL;
 }
 
-xmlDocPtr bd_xml_read(const char *path, bd_err *e) {
+/* Parse text (n bytes) under the loader's policy with the libxml2 options opts; path names
+ * it in messages. */
+static xmlDocPtr parse_xml(const char *buf, size_t n, const char *path, int opts, bd_err *e) {
+  if (n > (size_t)BD_XML_MAX_BYTES) {
+    bd_err_set(e, path, 0, "diagram text too large (%zu bytes; limit %ld)", n, BD_XML_MAX_BYTES);
+    return NULL;
+  }
+  if (memchr(buf, '\0', n)) {
+    bd_err_set(e, path, 0, "diagram text holds a NUL byte");
+    return NULL;
+  }
+  /* No DTD at all: this rules out entity declarations (and so entity-expansion attacks) and
+   * external subsets before libxml2 sees the text. */
+  const char *dt = find_doctype(buf);
+  if (dt) {
+    int line = 1;
+    for (const char *p = buf; p < dt; p++) line += *p == '\n';
+    bd_err_set(e, path, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
+    return NULL;
+  }
+  xml_capture cap = {e, path};
+  xmlSetGenericErrorFunc(NULL, silent_generic);
+  xmlSetStructuredErrorFunc(&cap, capture_error);
+  xmlExternalEntityLoader old = xmlGetExternalEntityLoader();
+  xmlSetExternalEntityLoader(no_external);
+  xmlDocPtr doc = xmlReadMemory(buf, (int)n, path, NULL, opts);
+  xmlSetExternalEntityLoader(old);
+  xmlSetStructuredErrorFunc(NULL, NULL);
+  if (!doc) {
+    if (!e->set) bd_err_set(e, path, 0, "malformed XML");
+    return NULL;
+  }
+  if (e->set) { /* a recoverable error was reported */
+    xmlFreeDoc(doc);
+    return NULL;
+  }
+  return doc;
+}
+
+/* Read path under the loader's policy and parse it with the libxml2 options opts; the file's
+ * bytes go to *raw (malloc'd, NUL-terminated; *nraw bytes) when raw is not NULL. */
+static xmlDocPtr read_xml(const char *path, int opts, char **raw, size_t *nraw, bd_err *e) {
   struct stat st;
   if (stat(path, &st) != 0) {
     bd_err_set(e, path, 0, "cannot open: %s", strerror(errno));
@@ -106,47 +147,28 @@ xmlDocPtr bd_xml_read(const char *path, bd_err *e) {
   size_t n = fread(buf, 1, (size_t)st.st_size, f);
   fclose(f);
   buf[n] = '\0';
-  xmlDocPtr doc = bd_xml_parse(buf, n, path, e);
-  free(buf);
+  xmlDocPtr doc = parse_xml(buf, n, path, opts, e);
+  if (doc && raw) {
+    *raw = buf;
+    if (nraw) *nraw = n;
+  } else {
+    free(buf);
+  }
   return doc;
 }
 
+#define BD_XML_OPTS (XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOBLANKS)
+
 xmlDocPtr bd_xml_parse(const char *buf, size_t n, const char *path, bd_err *e) {
-  if (n > (size_t)BD_XML_MAX_BYTES) {
-    bd_err_set(e, path, 0, "diagram text too large (%zu bytes; limit %ld)", n, BD_XML_MAX_BYTES);
-    return NULL;
-  }
-  if (memchr(buf, '\0', n)) {
-    bd_err_set(e, path, 0, "diagram text holds a NUL byte");
-    return NULL;
-  }
-  /* No DTD at all: this rules out entity declarations (and so entity-expansion attacks) and
-   * external subsets before libxml2 sees the text. */
-  const char *dt = find_doctype(buf);
-  if (dt) {
-    int line = 1;
-    for (const char *p = buf; p < dt; p++) line += *p == '\n';
-    bd_err_set(e, path, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
-    return NULL;
-  }
-  xml_capture cap = {e, path};
-  xmlSetGenericErrorFunc(NULL, silent_generic);
-  xmlSetStructuredErrorFunc(&cap, capture_error);
-  xmlExternalEntityLoader old = xmlGetExternalEntityLoader();
-  xmlSetExternalEntityLoader(no_external);
-  int opts = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOBLANKS;
-  xmlDocPtr doc = xmlReadMemory(buf, (int)n, path, NULL, opts);
-  xmlSetExternalEntityLoader(old);
-  xmlSetStructuredErrorFunc(NULL, NULL);
-  if (!doc) {
-    if (!e->set) bd_err_set(e, path, 0, "malformed XML");
-    return NULL;
-  }
-  if (e->set) { /* a recoverable error was reported */
-    xmlFreeDoc(doc);
-    return NULL;
-  }
-  return doc;
+  return parse_xml(buf, n, path, BD_XML_OPTS, e);
+}
+
+xmlDocPtr bd_xml_read(const char *path, bd_err *e) { return read_xml(path, BD_XML_OPTS, NULL, NULL, e); }
+
+xmlDocPtr bd_xml_read_keep(const char *path, char **raw, size_t *nraw, bd_err *e) {
+  if (raw) *raw = NULL;
+  if (nraw) *nraw = 0;
+  return read_xml(path, XML_PARSE_NONET | XML_PARSE_BIG_LINES, raw, nraw, e);
 }
 
 /* ---- element helpers ---------------------------------------------------------------------- */
@@ -228,6 +250,7 @@ static void free_diagram(bd_nl_diagram *d) {
   for (int i = 0; i < d->ninports; i++) {
     free(d->inports[i].name);
     free(d->inports[i].unit);
+    free(d->inports[i].def);
   }
   free(d->inports);
   for (int i = 0; i < d->noutports; i++) {
@@ -307,6 +330,8 @@ static int valid_name(const char *s) {
       return 0;
   return 1;
 }
+
+int bd_nl_valid_name(const char *s) { return valid_name(s); }
 
 typedef struct loader {
   bd_nl_set *set;
@@ -429,8 +454,9 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       }
     } else if (is(n, "inport") || is(n, "outport")) {
       int inp = is(n, "inport");
-      static const char *const ap[] = {"name", "width", "unit", NULL};
-      if (check_attrs(n, file, ap, e)) return -1;
+      static const char *const ap_in[] = {"name", "width", "unit", "default", NULL};
+      static const char *const ap_out[] = {"name", "width", "unit", NULL};
+      if (check_attrs(n, file, inp ? ap_in : ap_out, e)) return -1;
       bd_nl_port *p;
       if (inp) {
         GROW(d->inports, d->ninports, incap);
@@ -444,6 +470,11 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       if (!valid_name(p->name))
         return bd_err_set(e, file, line, "port name '%s' is not valid", p->name);
       p->unit = attr(n, "unit");
+      if (inp) {
+        p->def = attr(n, "default");
+        if (p->def && !p->def[strspn(p->def, " \t\n")])
+          return bd_err_set(e, file, line, "<inport name=\"%s\">: empty default", p->name);
+      }
       char *w = attr(n, "width");
       if (w) {
         char *end;
@@ -629,4 +660,11 @@ void bd_nl_free(bd_nl_set *s) {
   }
   free(s->files);
   free(s);
+}
+
+int bd_same_file(const char *a, const char *b) {
+  if (!strcmp(a, b)) return 1;
+  struct stat sa, sb;
+  if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }

@@ -42,6 +42,8 @@ typedef struct bd_nl_port {
   char *name;
   int width;             /* declared width, 0 if not given */
   char *unit;            /* declared unit (documentation, log headers) */
+  char *def;             /* inports: default="..." (an expression read when the inport is
+                            left unconnected; NULL: none, leaving it open is an error) */
   int line;
 } bd_nl_port;
 
@@ -108,6 +110,14 @@ void bd_nl_free(bd_nl_set *s);
 xmlDocPtr bd_xml_read(const char *path, bd_err *e);
 /* The same policy on text in memory (n bytes); path names it in messages. */
 xmlDocPtr bd_xml_parse(const char *buf, size_t n, const char *path, bd_err *e);
+/* The same policy, for editing: whitespace-only text (the layout) is kept as text nodes (no
+ * XML_PARSE_NOBLANKS). When raw is not NULL, *raw gets the file's bytes (malloc'd,
+ * NUL-terminated; the caller frees it) and *nraw their count. */
+xmlDocPtr bd_xml_read_keep(const char *path, char **raw, size_t *nraw, bd_err *e);
+
+/* Nonzero when s is a valid block, subsystem, port or parameter name: letters, digits, '_'
+ * and '-' (doc/netlist.md). */
+int bd_nl_valid_name(const char *s);
 
 /* Validate doc against the RELAX NG schema compiled into the program. */
 int bd_nl_validate(xmlDocPtr doc, const char *file, bd_err *e);
@@ -115,5 +125,9 @@ int bd_nl_validate(xmlDocPtr doc, const char *file, bd_err *e);
 /* Join a path relative to the directory of base ("a/b.xml" + "c.csv" -> "a/c.csv").
  * Absolute paths are returned as they are. Returns a malloc'd string. */
 char *bd_path_join(const char *base, const char *rel);
+
+/* Nonzero when paths a and b name the same existing file (device and inode: also through a
+ * link), or are the same text. For commands that must never write over their inputs. */
+int bd_same_file(const char *a, const char *b);
 
 #endif

@@ -337,6 +337,46 @@ static void alphashift_no_hunting(void) {
   CHECK(R.limit_violations == 0); /* minimum speed in gear and redline respected throughout */
 }
 
+/* dw moves every minimum-speed limit (the shift_speed effect), read from the dw input. */
+static void alphashift_dw(void) {
+  const char *dw = "<block name='dw' type='constant'><param name='value' value='%s'/></block>"
+                   "<wire from='dw' to='sh.dw'/>";
+  char extra[256];
+  /* 10 m/s, pedal 0.2, from 3rd: without dw it upshifts to 4th (1337 rpm >= 1200 rpm after an
+   * upshift); +200 rpm puts the minimum after an upshift into 4th at max(1040 + 200 + 95.5,
+   * 1200 + 200) = 1400 rpm > 1337: it holds 3rd (1783 rpm) */
+  shift_run R = run_shift(5, "constant", CONST("10"), "constant", CONST("0.2"), "map.csv",
+                          "<param name='gear0' value='3'/>", "");
+  CHECK(R.ok && R.final == 4);
+  snprintf(extra, sizeof extra, dw, "200*pi/30");
+  R = run_shift(5, "constant", CONST("10"), "constant", CONST("0.2"), "map.csv",
+                "<param name='gear0' value='3'/>", extra);
+  CHECK(R.ok && R.final == 3 && R.changes == 0);
+  /* -200 rpm: 13.5 m/s, pedal 0.05 from 2nd (present) ends in 5th without it (6th's 1203 rpm
+   * is below 1295.5 rpm); with it 6th needs max(1200 - 200 + 95.5, 1000) = 1095.5 rpm: 6th */
+  snprintf(extra, sizeof extra, dw, "-200*pi/30");
+  R = run_shift(5, "constant", CONST("13.5"), "constant", CONST("0.05"), "map.csv",
+                "<param name='gear0' value='2'/>", extra);
+  CHECK(R.ok && R.final == 6);
+  /* forced downshift from 6th at 8 m/s: to 4th (1069 rpm >= 1040) without dw; with +200 rpm
+   * 4th's minimum is 1240 rpm, so 3rd (1426 rpm >= 1160) */
+  snprintf(extra, sizeof extra, dw, "200*pi/30");
+  R = run_shift(3, "constant", CONST("8"), "constant", CONST("0.1"), "map.csv",
+                "<param name='gear0' value='6'/>", extra);
+  CHECK(R.ok && R.first_new == 3 && R.final == 3);
+  /* the limits stay within idle_speed .. redline: a huge negative offset leaves them at
+   * idle_speed (700 rpm): 6th at 8 m/s (713 rpm) is then kept; a huge positive one puts
+   * every minimum at the redline and nothing feasible: no shift, no failure */
+  snprintf(extra, sizeof extra, dw, "-1e4*pi/30");
+  R = run_shift(3, "constant", CONST("8"), "constant", CONST("0.1"), "map.csv",
+                "<param name='gear0' value='6'/><param name='idle_speed' value='700[rpm]'/>",
+                extra);
+  CHECK(R.ok && R.changes == 0 && R.final == 6);
+  snprintf(extra, sizeof extra, dw, "1e4*pi/30");
+  R = run_shift(3, "constant", CONST("10"), "constant", CONST("0.2"), "map.csv", "", extra);
+  CHECK(R.ok && R.changes == 0 && R.final == 1);
+}
+
 static void alphashift_errors(void) {
   char xml[4096];
 #define AS_ERR(params)                                                                        \
@@ -551,6 +591,7 @@ int main(void) {
   alphashift_vintage();
   alphashift_forced_demand();
   alphashift_no_hunting();
+  alphashift_dw();
   alphashift_errors();
   shift_table();
   lockup();

@@ -301,6 +301,99 @@ static void dfco(void) {
   ts_free(s);
 }
 
+/* Attach points for effects: fuel_adj scales fuel (and m_fuel) by 1 + fuel_adj, at least 0,
+ * and may be computed from the engine's own signals (no loop); dfco_dw / dfco_dt move the
+ * DFCO enable and exit speeds and the delay. */
+static void effect_inputs(void) {
+  const double n = 2000, T = ct(n) + 0.3 * (wot(n) - ct(n));
+  const char *adj[] = {"0.1", "-0.25", "-3"};
+  const double mult[] = {1.1, 0.75, 0.0};
+  for (int i = 0; i < 3; i++) {
+    char body[512];
+    snprintf(body, sizeof body,
+             CONST("w", "2000*pi/30") CONST("p", "0.3") CONST("a", "%s")
+             WIRE("w", "eng.w") WIRE("p", "eng.pedal") WIRE("a", "eng.fuel_adj"), adj[i]);
+    ts_sim *s = load(diagram(2.0, "<param name='dfco' value='false'/>", "%s", body));
+    CHECK(s != NULL);
+    if (!s) return;
+    int f = ts_trace(s, "eng.fuel", 0), m = ts_trace(s, "eng.m_fuel", 0),
+        Ef = ts_trace(s, "eng.E_fuel", 0), Tb = ts_trace(s, "eng.T_brake", 0);
+    CHECK(run(s) == 0);
+    CHECK_NEAR(ts_last(s, f), mult[i] * F(n, T), 1e-15);
+    CHECK_NEAR(ts_last(s, m), mult[i] * F(n, T) * 2.0, 1e-13); /* steady from t = 0 */
+    CHECK_NEAR(ts_last(s, Ef), LHV * ts_last(s, m), 1e-6);
+    CHECK_NEAR(ts_last(s, Tb), T, 1e-9); /* torque untouched */
+    ts_free(s);
+  }
+  /* fuel_adj from the engine's own torque and running flag: no algebraic loop */
+  ts_sim *s = load(diagram(1.0, "<param name='dfco' value='false'/>",
+                           CONST("w", "2000*pi/30") CONST("p", "0.3")
+                           "<block name='k' type='product'/>"
+                           "<block name='g' type='gain'><param name='k' value='0.001'/></block>"
+                           WIRE("w", "eng.w") WIRE("p", "eng.pedal") WIRE("eng.T_brake", "k.u1")
+                           WIRE("eng.running", "k.u2") WIRE("k", "g") WIRE("g", "eng.fuel_adj")));
+  CHECK(s != NULL);
+  if (s) {
+    int f = ts_trace(s, "eng.fuel", 0);
+    CHECK(run(s) == 0);
+    CHECK_NEAR(ts_last(s, f), (1 + 0.001 * T) * F(n, T), 1e-15);
+    ts_free(s);
+  }
+  /* dfco_dt: the pedal lifts at 0 s (2000 rpm held): the cut comes after 2 s + dfco_dt */
+  const char *dts[] = {"1.5", "-0.5", "-5"};
+  const double tcut[] = {3.5, 1.5, 0.0};
+  for (int i = 0; i < 3; i++) {
+    char body[512];
+    snprintf(body, sizeof body,
+             CONST("w", "2000*pi/30") CONST("p", "0") CONST("dt", "%s")
+             WIRE("w", "eng.w") WIRE("p", "eng.pedal") WIRE("dt", "eng.dfco_dt"), dts[i]);
+    s = load(diagram(5.0, "<param name='transient_k' value='0'/>", "%s", body));
+    CHECK(s != NULL);
+    if (!s) return;
+    int d = ts_trace(s, "eng.dfco", 0);
+    CHECK(run(s) == 0);
+    if (tcut[i] > 0) CHECK(s->v[d][at(s, tcut[i])] == 0);
+    CHECK(s->v[d][at(s, tcut[i] + 0.01)] == 1); /* decided at tcut, output from the next step */
+    ts_free(s);
+  }
+  /* dfco_dw: at 900 rpm (below dfco_speed 1000 rpm) no cut; with -200 rpm (enable 800 rpm) a
+   * cut after the delay; the speed then falling to 750 rpm at 4 s ends it only without the
+   * offset on the exit speed (900 - 200 = 700 rpm: still cutting). idle_kp 10 keeps the idle
+   * governor out of the way above 673 rpm (it adds torque below idle + CT/idle_kp). With
+   * -2000 rpm both speeds sit at their floor, stall_speed 150 rpm. */
+  const char *dws[] = {"0", "-200*pi/30", "-2000*pi/30"};
+  for (int i = 0; i < 3; i++) {
+    char body[768];
+    snprintf(body, sizeof body,
+             STEP("w", "4", "900*pi/30", "750*pi/30") CONST("p", "0") CONST("dw", "%s")
+             WIRE("w", "eng.w") WIRE("p", "eng.pedal") WIRE("dw", "eng.dfco_dw"), dws[i]);
+    s = load(diagram(6.0, "<param name='transient_k' value='0'/><param name='idle_kp' value='10'/>",
+                     "%s", body));
+    CHECK(s != NULL);
+    if (!s) return;
+    int d = ts_trace(s, "eng.dfco", 0);
+    CHECK(run(s) == 0);
+    if (i == 0) {
+      CHECK(s->v[d][at(s, 3.0)] == 0 && ts_last(s, d) == 0);
+    } else {
+      CHECK(s->v[d][at(s, 2.0)] == 0 && s->v[d][at(s, 2.01)] == 1);
+      CHECK(s->v[d][at(s, 5.0)] == 1); /* 750 rpm > exit 700 rpm (or 150 rpm) */
+    }
+    ts_free(s);
+  }
+  /* a positive offset: at 1100 rpm (above dfco_speed) no cut with +200 rpm (enable 1200 rpm) */
+  s = load(diagram(4.0, "<param name='transient_k' value='0'/>",
+                   CONST("w", "1100*pi/30") CONST("p", "0") CONST("dw", "200*pi/30")
+                   WIRE("w", "eng.w") WIRE("p", "eng.pedal") WIRE("dw", "eng.dfco_dw")));
+  CHECK(s != NULL);
+  if (s) {
+    int d = ts_trace(s, "eng.dfco", 0);
+    CHECK(run(s) == 0);
+    CHECK(ts_last(s, d) == 0);
+    ts_free(s);
+  }
+}
+
 /* Torque reduction: torque drops at once, fuel does not; never below CT. */
 static void torque_reduction(void) {
   ts_sim *s = load(diagram(3.0, "",
@@ -641,6 +734,7 @@ int main(void) {
   lag_boost();
   idle();
   dfco();
+  effect_inputs();
   torque_reduction();
   cda();
   transient();

@@ -141,6 +141,75 @@ int main(void) {
     ts_free(s);
   }
 
+  /* inport defaults: an unconnected inport with default="..." reads the expression (in the
+   * instance's scope, broadcast to the declared width); a connected one reads its wire */
+  put("lib/dflt.xml",
+      "<diagram name='dflt' format='1'>\n"
+      "  <param name='p' value='1.5'/>\n"
+      "  <inport name='u' default='2 * p' width='2'/>\n"
+      "  <inport name='w' default='-1'/>\n"
+      "  <outport name='y'/><outport name='z'/>\n"
+      "  <block name='gu' type='gain'><param name='k' value='10'/></block>\n"
+      "  <block name='gw' type='gain'><param name='k' value='10'/></block>\n"
+      "  <wire from='u' to='gu'/><wire from='w' to='gw'/>\n"
+      "  <wire from='gu' to='y'/><wire from='gw' to='z'/>\n"
+      "</diagram>\n");
+  const char *dtop =
+      "<diagram name='dtop' format='1'>\n"
+      "  <solver step='0.1' stop='0.3'/>\n"
+      "  <param name='q' value='4'/>\n"
+      "  <block name='c' type='constant'><param name='value' value='7'/></block>\n"
+      "  <subsystem name='a' src='lib/dflt.xml'/>\n"
+      "  <subsystem name='b' src='lib/dflt.xml'><param name='p' value='q'/></subsystem>\n"
+      "  <wire from='c' to='a.w b.u'/>\n"
+      "</diagram>\n";
+  s = ts_load_in(dir, dtop, NULL);
+  CHECK(s != NULL);
+  if (s) {
+    int au0 = ts_trace(s, "a/gu", 0), au1 = ts_trace(s, "a/gu", 1), aw = ts_trace(s, "a/gw", 0),
+        bu = ts_trace(s, "b/gu", 0), bw = ts_trace(s, "b/gw", 0);
+    CHECK(ts_run(s) == 0);
+    CHECK_NEAR(ts_last(s, au0), 30.0, 0);   /* unconnected: 10 x (2 x 1.5), both elements */
+    CHECK_NEAR(ts_last(s, au1), 30.0, 0);
+    CHECK_NEAR(ts_last(s, aw), 70.0, 0);    /* connected: the wire (7), not the default */
+    CHECK_NEAR(ts_last(s, bu), 70.0, 0);
+    CHECK_NEAR(ts_last(s, bw), -10.0, 0);   /* unconnected, default -1 */
+    /* the implicit sources: one per unconnected defaulted inport, at the <inport>'s line */
+    CHECK(bd_model_nblocks(s->m) == 1 + 2 * 2 + 2);
+    int found = 0;
+    for (int i = 0; i < bd_model_nblocks(s->m); i++) {
+      const bd_block *b = bd_model_block(s->m, i);
+      if (strcmp(b->type->name, "inport_default")) continue;
+      found++;
+      CHECK(!strcmp(b->path, "a/u") || !strcmp(b->path, "b/w"));
+      CHECK(strstr(b->file, "lib/dflt.xml") != NULL);
+      CHECK(b->line == (!strcmp(b->path, "a/u") ? 3 : 4));
+      CHECK(b->n_in == 0 && b->n_out == 1 && b->out[0].width == (!strcmp(b->path, "a/u") ? 2 : 1));
+    }
+    CHECK(found == 2);
+    int w = 0;
+    CHECK(bd_model_signal(s->m, "b/u", &w) == NULL);  /* connected: no implicit block */
+    CHECK(bd_model_signal(s->m, "a/u", &w) != NULL && w == 2);
+    ts_free(s);
+  }
+  /* the default is evaluated in the instance's scope (override p = q = 4) */
+  CHECK_NEAR(run_final("<diagram format='1'><solver stop='0'/><param name='q' value='4'/>\n"
+                       "<subsystem name='b' src='lib/dflt.xml'><param name='p' value='q'/>"
+                       "</subsystem></diagram>", "b/gu", NULL), 80.0, 0);
+  /* a connected inport without a default is unchanged; a default that does not evaluate is
+   * an error at the <inport> even when the instance connects the inport */
+  put("lib/dbad.xml",
+      "<diagram name='dbad' format='1'>\n"
+      "  <inport name='u' default='nosuch + 1'/>\n"
+      "  <outport name='y'/>\n"
+      "  <block name='g' type='gain'/><wire from='u' to='g'/><wire from='g' to='y'/>\n"
+      "</diagram>\n");
+  CHECK_HAS(load_error("<diagram format='1'><block name='c' type='clock'/>\n"
+                       "<subsystem name='d' src='lib/dbad.xml'/><wire from='c' to='d.u'/></diagram>"),
+            ":2: subsystem 'd': inport 'u': default: unparsable expression: unknown "
+            "parameter 'nosuch'");
+  CHECK_HAS(ts_last_error, "lib/dbad.xml:2: ");
+
   /* errors with their file:line */
   CHECK_HAS(load_error("<diagram format='1'><subsystem name='d' src='lib/scale.xml'>\n"
                        "<param name='kx' value='1'/></subsystem></diagram>"),

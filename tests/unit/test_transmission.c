@@ -237,6 +237,152 @@ static void tc_lockup(void) {
   ts_free(s);
 }
 
+
+/* Effect attach points. slip: controlled slip of the locked clutch (the tc_vehicle run with
+ * lockup efficiency 1 and no pump loss, slip 30 rpm from 3 s): the pump runs 30 rpm above the
+ * turbine, the torque passes unchanged, E_lockup grows by T x slip x t, the audit closes
+ * through the pump-speed jump, and the release at 5 s starts the pump from turbine + slip. */
+static const char *tc_slip_xml =
+    "<diagram format='1'><solver type='rk4' step='0.01' stop='6'/>"
+    "<block name='Te' type='constant'><param name='value' value='120'/></block>"
+    "<block name='eng' type='inertia'><param name='J' value='0.2'/></block>"
+    "<block name='clock' type='clock'/>"
+    "<block name='cmd' type='lookup'><param name='bp1' value='[0 2 5]'/>"
+    "<param name='table' value='[0 1 0]'/><param name='method' value='previous'/></block>"
+    "<block name='sl' type='step'><param name='time' value='3'/><param name='before' value='0'/>"
+    "<param name='after' value='%s'/></block>"
+    "<block name='tc' type='torque_converter'><param name='file' value='%s'/>"
+    "<param name='J_pump' value='0.05'/><param name='J_turbine' value='0.03'/>"
+    "<param name='w0' value='80'/><param name='lockup_ramp' value='0.2'/>"
+    "<param name='lockup_efficiency' value='1'/></block>"
+    "<block name='drag' type='gain'><param name='k' value='0.5'/></block>"
+    "<block name='veh' type='rotating_load'><param name='J' value='8'/></block>"
+    "<block name='KE' type='sum'><param name='signs' value='+++'/></block>"
+    "<block name='loss' type='sum'><param name='signs' value='++++'/></block>"
+    "<wire from='Te' to='eng.T'/><wire from='eng.T' to='tc.T'/><wire from='eng.J' to='tc.J'/>"
+    "<wire from='tc.w' to='eng.w'/><wire from='clock' to='cmd'/><wire from='cmd' to='tc.lock'/>"
+    "<wire from='sl' to='tc.slip'/>"
+    "<wire from='tc.T' to='veh.T'/><wire from='tc.J' to='veh.J'/>"
+    "<wire from='veh.w' to='tc.w drag'/><wire from='drag' to='veh.T_load'/>"
+    "<wire from='eng.KE' to='KE.u1'/><wire from='tc.KE' to='KE.u2'/><wire from='veh.KE' to='KE.u3'/>"
+    "<wire from='tc.E_fluid' to='loss.u1'/><wire from='tc.E_lockup' to='loss.u2'/>"
+    "<wire from='tc.E_pump' to='loss.u3'/><wire from='veh.E' to='loss.u4'/>"
+    "</diagram>";
+
+static double balance(const ts_sim *s, int W, int KE, int L);
+
+static void tc_effect_inputs(void) {
+  static char buf[8192];
+  snprintf(buf, sizeof buf, tc_slip_xml, "30*pi/30", tc_csv);
+  ts_sim *s = load(buf);
+  CHECK(s != NULL);
+  if (!s) return;
+  int lk = ts_trace(s, "tc.locked", 0), wp = ts_trace(s, "tc.w", 0), wt = ts_trace(s, "veh.w", 0),
+      T = ts_trace(s, "tc.T", 0), El = ts_trace(s, "tc.E_lockup", 0), W = ts_trace(s, "eng.E", 0),
+      KE = ts_trace(s, "KE", 0), L = ts_trace(s, "loss", 0), sr = ts_trace(s, "tc.SR", 0);
+  CHECK(run(s) == 0);
+  const double slip = 30 * RPM;
+  CHECK(ts_at(s, lk, 2.9) == 1 && ts_at(s, lk, 4.0) == 1);
+  CHECK_NEAR(ts_at(s, wp, 2.9), ts_at(s, wt, 2.9), 1e-12); /* before the slip: one speed */
+  CHECK_NEAR(ts_at(s, wp, 3.0), ts_at(s, wt, 3.0), 1e-12); /* latched at 3 s, from 3.01 s */
+  for (double t = 3.01; t < 4.99; t += 0.37) {
+    CHECK_NEAR(ts_at(s, wp, t) - ts_at(s, wt, t), slip, 1e-9);
+    CHECK_NEAR(ts_at(s, T, t), 120, 1e-9);                  /* the torque passes as it is */
+  }
+  CHECK_NEAR(ts_at(s, sr, 4.0), ts_at(s, wt, 4.0) / ts_at(s, wp, 4.0), 1e-12);
+  /* E_lockup: the clutch torque x slip, 120 N*m x 30 rpm x 1 s = 376.99 J between 3.5 and
+   * 4.5 s, less the part of the torque that accelerates the pump side (engine 0.2 + pump 0.05
+   * kg*m^2) rather than crossing the clutch: J_s x slip x (turbine speed gained) */
+  CHECK_NEAR(ts_at(s, El, 4.5) - ts_at(s, El, 3.5),
+             120 * slip * 1.0 - 0.25 * slip * (ts_at(s, wt, 4.5) - ts_at(s, wt, 3.5)), 1e-6);
+  /* the release at 5 s: the pump speed state continues from turbine + slip (the balance
+   * below would break otherwise) */
+  CHECK(ts_at(s, lk, 5.01) == 0);
+  /* energy: engine work = kinetic energy gained + losses, through the jump of the pump speed */
+  CHECK(balance(s, W, KE, L) < 1e-6 * ts_last(s, W));
+  ts_free(s);
+
+  /* a negative slip command counts as 0: one speed */
+  snprintf(buf, sizeof buf, tc_slip_xml, "-5", tc_csv);
+  s = load(buf);
+  CHECK(s != NULL);
+  if (!s) return;
+  wp = ts_trace(s, "tc.w", 0);
+  wt = ts_trace(s, "veh.w", 0);
+  CHECK(run(s) == 0);
+  CHECK_NEAR(ts_at(s, wp, 4.0), ts_at(s, wt, 4.0), 1e-12);
+  ts_free(s);
+
+  /* driven back (negative torque through the clutch, turbine held at 100 rad/s): no slip,
+   * the clutch holds fully locked; driving (positive torque): pump = turbine + slip */
+  const char *held =
+      "<diagram format='1'><solver type='rk4' step='0.01' stop='1'/>"
+      "<block name='Te' type='constant'><param name='value' value='%s'/></block>"
+      "<block name='eng' type='inertia'><param name='J' value='0.2'/></block>"
+      "<block name='wt' type='constant'><param name='value' value='100'/></block>"
+      "<block name='on' type='constant'><param name='value' value='1'/></block>"
+      "<block name='sl' type='constant'><param name='value' value='5'/></block>"
+      "<block name='tc' type='torque_converter'><param name='file' value='%s'/>"
+      "<param name='locked0' value='true'/><param name='lockup_efficiency' value='1'/></block>"
+      "<wire from='Te' to='eng.T'/><wire from='eng.T' to='tc.T'/><wire from='eng.J' to='tc.J'/>"
+      "<wire from='tc.w' to='eng.w'/><wire from='wt' to='tc.w'/><wire from='on' to='tc.lock'/>"
+      "<wire from='sl' to='tc.slip'/></diagram>";
+  const char *torques[] = {"-30", "30"};
+  for (int i = 0; i < 2; i++) {
+    char x[4096];
+    snprintf(x, sizeof x, held, torques[i], tc_csv);
+    s = load(x);
+    CHECK(s != NULL);
+    if (!s) return;
+    wp = ts_trace(s, "tc.w", 0);
+    El = ts_trace(s, "tc.E_lockup", 0);
+    CHECK(run(s) == 0);
+    CHECK_NEAR(ts_last(s, wp), i ? 105.0 : 100.0, 1e-12);
+    /* driving: 30 N*m x 5 rad/s over 1 s (the slip is set at the first update, t = 0), less
+     * the kinetic energy the pump side (0.2) took at the jump, 0.2/2 (105^2 - 100^2) = 102.5 J */
+    CHECK_NEAR(ts_last(s, El), i ? 30 * 5 * 1.0 - 102.5 : 0.0, 1e-9);
+    ts_free(s);
+  }
+
+  /* open: the turbine held at 0 with the pump decoupled (open 1): no fluid torque, the pump
+   * runs up freely (10 N*m / 0.2 kg*m^2 = 50 rad/s^2); open 0.5 halves the capacity, so the
+   * stall speed is sqrt(2) x K(0) sqrt(T) and the turbine torque TR(0) T as without it */
+  const char *opn =
+      "<diagram format='1'><solver type='rk4' step='0.01' stop='%s'/>"
+      "<block name='Te' type='constant'><param name='value' value='%s'/></block>"
+      "<block name='eng' type='inertia'><param name='J' value='0.2'/></block>"
+      "<block name='wt' type='constant'><param name='value' value='0'/></block>"
+      "<block name='off' type='constant'><param name='value' value='0'/></block>"
+      "<block name='op' type='constant'><param name='value' value='%s'/></block>"
+      "<block name='tc' type='torque_converter'><param name='file' value='%s'/>"
+      "<param name='w0' value='50'/></block>"
+      "<wire from='Te' to='eng.T'/><wire from='eng.T' to='tc.T'/><wire from='eng.J' to='tc.J'/>"
+      "<wire from='tc.w' to='eng.w'/><wire from='wt' to='tc.w'/><wire from='off' to='tc.lock'/>"
+      "<wire from='op' to='tc.open'/></diagram>";
+  char x[4096];
+  snprintf(x, sizeof x, opn, "1", "10", "1", tc_csv);
+  s = load(x);
+  CHECK(s != NULL);
+  if (!s) return;
+  wp = ts_trace(s, "tc.w", 0);
+  T = ts_trace(s, "tc.T", 0);
+  CHECK(run(s) == 0);
+  CHECK(ts_at(s, T, 0.5) == 0 && ts_last(s, T) == 0);
+  CHECK_NEAR(ts_last(s, wp), 50 + 50 * 1.0, 1e-9);
+  ts_free(s);
+  snprintf(x, sizeof x, opn, "5", "150", "0.5", tc_csv);
+  s = load(x);
+  CHECK(s != NULL);
+  if (!s) return;
+  wp = ts_trace(s, "tc.w", 0);
+  T = ts_trace(s, "tc.T", 0);
+  CHECK(run(s) == 0);
+  const double K0 = 144.4 * RPM;
+  CHECK_NEAR(ts_last(s, wp), sqrt(2.0) * K0 * sqrt(150), 1e-7 * K0 * sqrt(150));
+  CHECK_NEAR(ts_last(s, T), 300, 1e-6);
+  ts_free(s);
+}
+
 /* ---- gearbox ------------------------------------------------------------------------------- */
 
 /* constant input torque T through an upstream inertia into the gearbox in gear 2, output speed
@@ -287,6 +433,73 @@ static void gb_ratios(void) {
   CHECK(run(s) == 0);
   CHECK_NEAR(ts_last(s, T), -100 * 2 / 0.97, 1e-12);
   CHECK_NEAR(ts_last(s, Em), (-100 + 100 / 0.97) * 100, 1e-9);
+  ts_free(s);
+}
+
+/* T_drag (the spin_loss effect): extra drag at the input, added to the spin loss in gear and
+ * in neutral, booked in E_spin; it may be computed from the gearbox's own input speed. */
+static const char *gb_drag =
+    "<diagram format='1'><solver type='rk4' step='0.01' stop='1'/>"
+    "<block name='Te' type='constant'><param name='value' value='%s'/></block>"
+    "<block name='eng' type='inertia'><param name='J' value='0.2'/></block>"
+    "<block name='wo' type='constant'><param name='value' value='50'/></block>"
+    "<block name='g' type='constant'><param name='value' value='%s'/></block>"
+    "<block name='gb' type='gearbox'><param name='ratios' value='[3.5 2 1.3 1]'/>"
+    "<param name='gear0' value='%s'/><param name='J_in' value='0.04'/><param name='w0' value='100'/>"
+    "<param name='efficiency' value='0.97'/>%s</block>%s"
+    "<wire from='Te' to='eng.T'/><wire from='eng.T' to='gb.T'/><wire from='eng.J' to='gb.J'/>"
+    "<wire from='gb.w' to='eng.w'/><wire from='wo' to='gb.w'/><wire from='g' to='gb.gear_cmd'/>"
+    "</diagram>";
+
+static void gb_drag_input(void) {
+  static char buf[8192];
+  const char *cdrag = "<block name='d' type='constant'><param name='value' value='%s'/></block>"
+                      "<wire from='d' to='gb.T_drag'/>";
+  const char *map = "<param name='loss_speed' value='[0 200]'/><param name='loss_table' value='[1 3]'/>";
+  const struct {
+    const char *drag, *params;
+    double Tspin; /* spin torque at 100 rad/s: map (2 N*m there, or none) + drag */
+  } cases[] = {{"2", "", 2}, {"2", map, 4}, {"-5", map, 0}, {"-5", "", 0}};
+  for (int i = 0; i < 4; i++) {
+    char d[256];
+    snprintf(d, sizeof d, cdrag, cases[i].drag);
+    snprintf(buf, sizeof buf, gb_drag, "100", "2", "2", cases[i].params, d);
+    ts_sim *s = load(buf);
+    CHECK(s != NULL);
+    if (!s) return;
+    int T = ts_trace(s, "gb.T", 0), Es = ts_trace(s, "gb.E_spin", 0),
+        Em = ts_trace(s, "gb.E_mesh", 0), w = ts_trace(s, "gb.w", 0);
+    CHECK(run(s) == 0);
+    const double Tn = 100 - cases[i].Tspin;
+    CHECK_NEAR(ts_last(s, w), 100, 1e-12);                    /* the speed is untouched */
+    CHECK_NEAR(ts_last(s, T), Tn * 2 * 0.97, 1e-12);
+    CHECK_NEAR(ts_last(s, Es), cases[i].Tspin * 100 * 1.0, 1e-9);
+    CHECK_NEAR(ts_last(s, Em), Tn * 0.03 * 100 * 1.0, 1e-9);
+    ts_free(s);
+  }
+  /* neutral: the input runs free, (0.2 + 0.04) dw/dt = 10 - 2 from 100 rad/s; E_spin is the
+   * drag's work, 2 x (100 + 133.33) / 2 */
+  char d[256];
+  snprintf(d, sizeof d, cdrag, "2");
+  snprintf(buf, sizeof buf, gb_drag, "10", "0", "0", "", d);
+  ts_sim *s = load(buf);
+  CHECK(s != NULL);
+  if (!s) return;
+  int w = ts_trace(s, "gb.w", 0), Es = ts_trace(s, "gb.E_spin", 0);
+  CHECK(run(s) == 0);
+  CHECK_NEAR(ts_last(s, w), 100 + 8 / 0.24 * 1.0, 1e-9);
+  CHECK_NEAR(ts_last(s, Es), 2 * (100 + 100 + 8 / 0.24) / 2 * 1.0, 1e-9);
+  ts_free(s);
+  /* a drag from the gearbox's own input speed (0.02 N*m per rad/s): no algebraic loop */
+  snprintf(buf, sizeof buf, gb_drag, "100", "2", "2", "",
+           "<block name='k' type='gain'><param name='k' value='0.02'/></block>"
+           "<wire from='gb.w' to='k'/><wire from='k' to='gb.T_drag'/>");
+  s = load(buf);
+  CHECK(s != NULL);
+  if (!s) return;
+  Es = ts_trace(s, "gb.E_spin", 0);
+  CHECK(run(s) == 0);
+  CHECK_NEAR(ts_last(s, Es), 2.0 * 100 * 1.0, 1e-9);
   ts_free(s);
 }
 
@@ -844,8 +1057,10 @@ int main(void) {
   tc_vectors_and_pump_loss();
   tc_coupling_and_overrun();
   tc_lockup();
+  tc_effect_inputs();
   gb_ratios();
   gb_loss_map();
+  gb_drag_input();
   gb_shifts_power_on();
   gb_shifts_power_off_neutral();
   gb_shifts_tire();

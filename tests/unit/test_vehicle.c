@@ -192,6 +192,107 @@ static void physical_roadload(void) {
   ts_free(s);
 }
 
+/* ---- F_ext and m_ext (the road and mass effects) ----------------------------------------- */
+
+static void external_force_mass(void) {
+  /* constant force 3200 N, F_ext 200 N, m_eq 100 kg, m_ext 400 kg: a = 3000 / 2000;
+   * E_ext = 200 x distance; KE = (1500 + 400) v^2 / 2 */
+  const char *xml =
+      "<diagram format='1'><solver step='0.01' stop='10'/>"
+      "<block name='F' type='constant'><param name='value' value='3200'/></block>"
+      "<block name='meq' type='constant'><param name='value' value='100'/></block>"
+      "<block name='fe' type='constant'><param name='value' value='200'/></block>"
+      "<block name='me' type='constant'><param name='value' value='400'/></block>"
+      "<block name='veh' type='vehicle_body'><param name='m_dyn' value='1500'/></block>"
+      "<wire from='F' to='veh.F'/><wire from='meq' to='veh.m_eq'/><wire from='fe' to='veh.F_ext'/>"
+      "<wire from='me' to='veh.m_ext'/></diagram>";
+  ts_sim *s = ts_load_ok(xml);
+  if (!s) return;
+  int v = ts_trace(s, "veh.v", 0), x = ts_trace(s, "veh.x", 0), a = ts_trace(s, "veh.a", 0),
+      ke = ts_trace(s, "veh.KE", 0), ee = ts_trace(s, "veh.E_ext", 0);
+  if (ts_run_ok(s)) {
+    const double acc = 3000.0 / 2000;
+    CHECK_NEAR(ts_last(s, v), acc * 10, 1e-9);
+    CHECK_NEAR(ts_last(s, x), 0.5 * acc * 100, 1e-9);
+    CHECK_NEAR(ts_last(s, a), acc, 1e-12);
+    CHECK_NEAR(ts_last(s, ke), 0.5 * 1900 * 225, 1e-6);
+    CHECK_NEAR(ts_last(s, ee), 200 * 75, 1e-6);
+  }
+  ts_free(s);
+  /* at rest F_ext only resists: 300 N against F_ext 200 N breaks away at (300 - 200) / 1500;
+   * F_ext -500 N with no tractive force does not start the vehicle */
+  const char *rest =
+      "<diagram format='1'><solver step='0.01' stop='2'/>"
+      "<block name='F' type='constant'><param name='value' value='%s'/></block>"
+      "<block name='fe' type='constant'><param name='value' value='%s'/></block>"
+      "<block name='veh' type='vehicle_body'><param name='m_dyn' value='1500'/></block>"
+      "<wire from='F' to='veh.F'/><wire from='fe' to='veh.F_ext'/></diagram>";
+  char buf[1024];
+  snprintf(buf, sizeof buf, rest, "300", "200");
+  s = ts_load_ok(buf);
+  if (!s) return;
+  v = ts_trace(s, "veh.v", 0);
+  if (ts_run_ok(s)) CHECK_NEAR(ts_last(s, v), 100.0 / 1500 * 2.0, 1e-9);
+  ts_free(s);
+  snprintf(buf, sizeof buf, rest, "100", "200");
+  s = ts_load_ok(buf);
+  if (!s) return;
+  v = ts_trace(s, "veh.v", 0);
+  ee = ts_trace(s, "veh.E_ext", 0);
+  if (ts_run_ok(s)) CHECK(ts_last(s, v) == 0 && ts_last(s, ee) == 0);
+  ts_free(s);
+  snprintf(buf, sizeof buf, rest, "0", "-500");
+  s = ts_load_ok(buf);
+  if (!s) return;
+  v = ts_trace(s, "veh.v", 0);
+  if (ts_run_ok(s)) CHECK(ts_last(s, v) == 0);
+  ts_free(s);
+  /* energy: the force's work = KE gained + E_road + E_ext, with F_ext from the speed (no loop:
+   * only a reads F_ext) and m_ext stepping 0 -> 300 kg at 5 s while moving (its kinetic
+   * energy booked in E_ext), through a stop with the brakes */
+  const char *bal =
+      "<diagram format='1'><solver step='0.01' stop='25'/>"
+      "<block name='F' type='step'><param name='time' value='10'/><param name='before' value='2500'/>"
+      "<param name='after' value='0'/></block>"
+      "<block name='Fb' type='step'><param name='time' value='12'/><param name='after' value='3000'/></block>"
+      "<block name='k' type='gain'><param name='k' value='20'/></block>"
+      "<block name='me' type='step'><param name='time' value='5'/><param name='after' value='300'/></block>"
+      "<block name='veh' type='vehicle_body'><param name='m_dyn' value='1500'/>"
+      "<param name='A' value='100'/><param name='B' value='2'/><param name='C' value='0.4'/></block>"
+      "<block name='P' type='product'/><block name='W' type='integrator'/>"
+      "<wire from='F' to='veh.F P.u1'/><wire from='Fb' to='veh.F_brake'/><wire from='veh.v' to='k P.u2'/>"
+      "<wire from='k' to='veh.F_ext'/><wire from='me' to='veh.m_ext'/><wire from='P' to='W'/></diagram>";
+  s = ts_load_ok(bal);
+  if (!s) return;
+  v = ts_trace(s, "veh.v", 0);
+  ke = ts_trace(s, "veh.KE", 0);
+  ee = ts_trace(s, "veh.E_ext", 0);
+  int er = ts_trace(s, "veh.E_road", 0), eb = ts_trace(s, "veh.E_brake", 0), W = ts_trace(s, "W", 0);
+  if (ts_run_ok(s)) {
+    double worst = 0;
+    for (long k = 0; k < s->n; k++)
+      worst = fmax(worst, fabs(s->v[W][k] - s->v[ke][k] - s->v[er][k] - s->v[eb][k] - s->v[ee][k]));
+    CHECK(worst < 1e-6 * ts_last(s, W));
+    CHECK(ts_last(s, v) == 0 && ts_at(s, v, 10) > 10);
+    CHECK(ts_last(s, ee) > 0);
+    /* KE with the extra mass after 5 s */
+    CHECK_NEAR(ts_at(s, ke, 8), 0.5 * 1800 * pow(ts_at(s, v, 8), 2), 1e-6);
+  }
+  ts_free(s);
+  /* m_dyn + m_ext must stay > 0: a clear run-time error */
+  snprintf(buf, sizeof buf,
+           "<diagram format='1'><solver step='0.01' stop='1'/>"
+           "<block name='F' type='constant'><param name='value' value='0'/></block>"
+           "<block name='me' type='constant'><param name='value' value='-1500'/></block>"
+           "<block name='veh' type='vehicle_body'><param name='m_dyn' value='1500'/></block>"
+           "<wire from='F' to='veh.F'/><wire from='me' to='veh.m_ext'/></diagram>");
+  s = ts_load_ok(buf);
+  if (!s) return;
+  CHECK(ts_run(s) != 0);
+  CHECK_HAS(s->err.msg, "m_dyn + m_ext is 1500 + -1500 kg; it must be > 0");
+  ts_free(s);
+}
+
 /* ---- tire: slip on the curve, the energy balance with an inertia, rolling resistance ------ */
 
 /* source torque -> inertia (J) -> tire -> body */
@@ -273,6 +374,63 @@ static void tire_energy(void) {
   }
   CHECK(fabs(ts_last(s, Es) - direct) < 1e-3 * direct);
   CHECK(ts_last(s, v) > 10 && ts_last(s, w) < ts_last(s, v) / 0.33); /* braking slip */
+  ts_free(s);
+}
+
+/* slip_gain (the tire_slip effect): the curve's slip times 1 + slip_gain, latched at major
+ * steps; below -1 it counts as -1 (no slip); the audit closes through a change of the gain */
+static void tire_slip_gain(void) {
+  char xml[4096];
+  const double T = 0.2 * 1600 * G_N * 0.33, s_ref = 0.01 + (0.2 - 0.1637) / (0.2432 - 0.1637) * 0.005;
+  char tq[64];
+  snprintf(tq, sizeof tq, "<param name='value' value='%.17g'/>", T);
+  const char *gains[] = {"1", "-0.5", "-3"};
+  const double mult[] = {2, 0.5, 0};
+  for (int i = 0; i < 3; i++) {
+    char extra[256];
+    snprintf(extra, sizeof extra,
+             "<block name='g' type='constant'><param name='value' value='%s'/></block>"
+             "<wire from='g' to='tire.slip_gain'/>", gains[i]);
+    snprintf(xml, sizeof xml, tire_xml, "5", "constant", tq, "20", "",
+             "<param name='v0' value='10'/>", extra);
+    ts_sim *s = ts_load_ok(xml);
+    if (!s) return;
+    int sl = ts_trace(s, "tire.slip", 0), w = ts_trace(s, "tire.w", 0), v = ts_trace(s, "veh.v", 0);
+    if (ts_run_ok(s)) {
+      CHECK_NEAR(ts_last(s, sl), mult[i] * s_ref, 1e-9);
+      CHECK_NEAR(ts_last(s, w), ts_last(s, v) / 0.33 * (1 + ts_last(s, sl)), 1e-12);
+    }
+    ts_free(s);
+  }
+  /* the gain steps from 0 to 1 at 6 s in the energy run: source work = kinetic energies
+   * gained + slip + rolling resistance + road + brakes */
+  snprintf(xml, sizeof xml, tire_xml, "22", "step",
+           "<param name='time' value='12'/><param name='before' value='1800'/>"
+           "<param name='after' value='-900'/>",
+           "15", "<param name='Crr' value='0.008'/><param name='J_wheel' value='3'/>",
+           "<param name='A' value='120'/><param name='B' value='3'/><param name='C' value='0.4'/>"
+           "<param name='v0' value='2'/>",
+           "<block name='g' type='step'><param name='time' value='6'/><param name='after' value='1'/>"
+           "</block><wire from='g' to='tire.slip_gain'/>");
+  ts_sim *s = ts_load_ok(xml);
+  if (!s) return;
+  int W = ts_trace(s, "eng.E", 0), K1 = ts_trace(s, "eng.KE", 0), K2 = ts_trace(s, "tire.KE", 0),
+      K3 = ts_trace(s, "veh.KE", 0), Es = ts_trace(s, "tire.E_slip", 0),
+      Er = ts_trace(s, "tire.E_rr", 0), Ed = ts_trace(s, "veh.E_road", 0),
+      Eb = ts_trace(s, "veh.E_brake", 0), sl = ts_trace(s, "tire.slip", 0);
+  if (!ts_run_ok(s)) return ts_free(s);
+  double worst = 0, wmax = 0;
+  const double e0 = s->v[K1][0] + s->v[K2][0] + s->v[K3][0];
+  for (long k = 0; k < s->n; k++) {
+    double stored = s->v[K1][k] + s->v[K2][k] + s->v[K3][k] - e0;
+    double losses = s->v[Es][k] + s->v[Er][k] + s->v[Ed][k] + s->v[Eb][k];
+    worst = fmax(worst, fabs(s->v[W][k] - stored - losses));
+    wmax = fmax(wmax, fabs(s->v[W][k]));
+  }
+  CHECK(worst < 1e-6 * wmax);
+  /* the slip doubles at the same wheel force (a slow speed change: the normalised force is the
+   * same before and after 6 s) */
+  CHECK_NEAR(ts_at(s, sl, 7.0), 2 * ts_at(s, sl, 5.9), 1e-6);
   ts_free(s);
 }
 
@@ -428,7 +586,7 @@ static void errors(void) {
   ts_sim *s = ts_load_ok(neg);
   if (s) {
     CHECK(ts_run(s) != 0);
-    CHECK_HAS(s->err.msg, "total mass m_dyn + m_eq is -500 kg");
+    CHECK_HAS(s->err.msg, "total mass m_dyn + m_eq + m_ext is -500 kg");
     ts_free(s);
   }
 }
@@ -493,8 +651,10 @@ int main(void) {
   standstill();
   grade();
   physical_roadload();
+  external_force_mass();
   tire_slip();
   tire_energy();
+  tire_slip_gain();
   tire_inertia_jump();
   tire_curve_file();
   brake();
