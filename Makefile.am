@@ -3,10 +3,10 @@ ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/bd -I$(srcdir)/src/proc -I$(srcdir)/src/engine -I$(srcdir)/src/plot \
 	-I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
-AM_CFLAGS = -std=c11 -D_GNU_SOURCE -Wall -Wextra -Wshadow -Wstrict-prototypes \
+AM_CFLAGS = -std=c11 -D_GNU_SOURCE -pthread -Wall -Wextra -Wshadow -Wstrict-prototypes \
 	-Wno-missing-field-initializers \
 	$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS) $(SAN_CFLAGS)
-AM_LDFLAGS = $(SAN_CFLAGS)
+AM_LDFLAGS = -pthread $(SAN_CFLAGS)
 LDADD = libalphasim.a $(GV_LIBS) $(GSL_LIBS) $(XML_LIBS) -lm
 
 # ---- runtime (src/bd, prefix bd_) and block library (blocks/, prefix bk_) ----
@@ -39,14 +39,29 @@ libalphasim_a_SOURCES = \
 	src/proc/pr_audit.h \
 	src/proc/pr_cycle.c \
 	src/proc/pr_cycle.h \
+	src/proc/pr_edit.c \
+	src/proc/pr_edit.h \
 	src/proc/pr_fuel.c \
 	src/proc/pr_fuel.h \
+	src/proc/pr_meas.c \
+	src/proc/pr_meas.h \
 	src/proc/pr_report.c \
 	src/proc/pr_report.h \
 	src/proc/pr_run.c \
 	src/proc/pr_run.h \
 	src/proc/pr_test.c \
 	src/proc/pr_test.h \
+	src/proc/pr_effect.c \
+	src/proc/pr_effect.h \
+	src/proc/pr_diag.c \
+	src/proc/pr_diag.h \
+	src/proc/pr_diag_int.h \
+	src/proc/pr_diag_sim.c \
+	src/proc/pr_diag_stat.c \
+	src/proc/pr_diag_fit.c \
+	src/proc/pr_diag_report.c \
+	src/proc/pr_synth.c \
+	src/proc/pr_synth.h \
 	src/engine/en_map.h \
 	src/engine/en_points.c \
 	src/engine/en_friction.c \
@@ -89,6 +104,20 @@ libalphasim_a_SOURCES += blocks/core/table.h
 libalphasim_a_SOURCES += blocks/core/timeseries.c
 libalphasim_a_SOURCES += blocks/core/transfer_function.c
 libalphasim_a_SOURCES += blocks/core/unit_delay.c
+libalphasim_a_SOURCES += blocks/effects/accessory_load.c
+libalphasim_a_SOURCES += blocks/effects/cold_start.c
+libalphasim_a_SOURCES += blocks/effects/dfco_refuel.c
+libalphasim_a_SOURCES += blocks/effects/dfco_window.c
+libalphasim_a_SOURCES += blocks/effects/effect.h
+libalphasim_a_SOURCES += blocks/effects/mass_offset.c
+libalphasim_a_SOURCES += blocks/effects/neutral_idle.c
+libalphasim_a_SOURCES += blocks/effects/road_grade.c
+libalphasim_a_SOURCES += blocks/effects/shift_speed.c
+libalphasim_a_SOURCES += blocks/effects/spin_loss.c
+libalphasim_a_SOURCES += blocks/effects/tc_slip.c
+libalphasim_a_SOURCES += blocks/effects/tire_slip.c
+libalphasim_a_SOURCES += blocks/effects/transient_fuel.c
+libalphasim_a_SOURCES += blocks/effects/upshift_fuel.c
 libalphasim_a_SOURCES += blocks/electrical/accessory.c
 libalphasim_a_SOURCES += blocks/electrical/alternator.c
 libalphasim_a_SOURCES += blocks/electrical/battery.c
@@ -140,6 +169,8 @@ alphasim_SOURCES += src/cli/cmd_compare.c
 alphasim_SOURCES += src/cli/cmd_test.c
 alphasim_SOURCES += src/cli/cmd_map.c
 alphasim_SOURCES += src/cli/cmd_plot.c
+alphasim_SOURCES += src/cli/cmd_diagnose.c
+alphasim_SOURCES += src/cli/cmd_synth.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \
@@ -184,6 +215,12 @@ unit_tests += tests/unit/test_controllers
 unit_tests += tests/unit/test_engine_map
 unit_tests += tests/unit/test_transmission
 unit_tests += tests/unit/test_packed
+unit_tests += tests/unit/test_meas
+unit_tests += tests/unit/test_edit
+unit_tests += tests/unit/test_dot
+unit_tests += tests/unit/test_effects
+unit_tests += tests/unit/test_effect_table
+unit_tests += tests/unit/test_ports
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -209,6 +246,12 @@ tests_unit_test_controllers_SOURCES = tests/unit/test_controllers.c tests/unit/t
 tests_unit_test_engine_map_SOURCES = tests/unit/test_engine_map.c tests/unit/testlib.h
 tests_unit_test_transmission_SOURCES = tests/unit/test_transmission.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_packed_SOURCES = tests/unit/test_packed.c tests/unit/testlib.h
+tests_unit_test_meas_SOURCES = tests/unit/test_meas.c tests/unit/testlib.h
+tests_unit_test_edit_SOURCES = tests/unit/test_edit.c tests/unit/testlib.h tests/unit/testsim.h
+tests_unit_test_dot_SOURCES = tests/unit/test_dot.c tests/unit/testlib.h tests/unit/testsim.h
+tests_unit_test_effects_SOURCES = tests/unit/test_effects.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
+tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit/testlib.h
+tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)
 error_tests = \
@@ -221,11 +264,19 @@ error_tests = \
 	tests/errors/breakpoints_not_increasing.xml \
 	tests/errors/csv_time_not_increasing.xml \
 	tests/errors/dtd_entity.xml \
+	tests/errors/effect_energy_without_input.xml \
+	tests/errors/effect_filter_below_step.xml \
+	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
+	tests/errors/inport_default_empty.xml \
+	tests/errors/inport_default_not_scalar.xml \
+	tests/errors/inport_default_unparsable.xml \
 	tests/errors/malformed_xml.xml \
 	tests/errors/missing_data_file.xml \
 	tests/errors/missing_param.xml \
+	tests/errors/outport_default.xml \
 	tests/errors/param_cycle.xml \
+	tests/errors/param_out_of_range.xml \
 	tests/errors/ragged_csv.xml \
 	tests/errors/recursive_subsystem.xml \
 	tests/errors/schema_text_in_block.xml \
@@ -252,6 +303,8 @@ script_tests += tests/scripts/test_vehicles.sh
 script_tests += tests/scripts/test_map.sh
 script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
+script_tests += tests/scripts/test_diagnose.sh
+script_tests += tests/scripts/test_diagnosed_camry.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
@@ -350,15 +403,32 @@ bench-callgrind: bench/bench_runtime$(EXEEXT) bench/diagram.xml
 EXTRA_PROGRAMS += tests/validate/validate_vehicle
 tests_validate_validate_vehicle_SOURCES = tests/validate/validate_vehicle.c
 CLEANFILES += validate/report.md validate/camry_fuel_rate.png
-validate: tests/validate/validate_vehicle$(EXEEXT)
-	@$(MKDIR_P) validate
+validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
+	@$(MKDIR_P) validate; st=0; \
 	tests/validate/validate_vehicle --vehicle $(srcdir)/diagrams/vehicles/camry_2018.xml \
 	  --data $(srcdir)/data --measured $(srcdir)/data/measured/anl_d3_2018_toyota_camry_xle \
-	  --out validate
+	  --out validate || st=1; \
+	$(SHELL) $(srcdir)/tests/validate/validate_diagnosed_camry.sh ./alphasim$(EXEEXT) $(srcdir) \
+	  validate || st=1; \
+	python3 $(srcdir)/tests/validate/validate_diagnose.py ./alphasim$(EXEEXT) \
+	  $(srcdir)/diagrams/vehicles/camry_2018.xml $(srcdir)/data validate/synthetic || st=1; \
+	exit $$st
+
+# The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
+# (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
+# regenerates it and compares with the committed file (doc/validation.md).
+update-diagnosed: alphasim$(EXEEXT)
+	cd $(srcdir) && $(abs_builddir)/alphasim$(EXEEXT) diagnose diagrams/vehicles/camry_2018.xml \
+	  data/measured/anl_d3_2018_toyota_camry_xle/61811011_Test_Data.txt \
+	  --validate data/measured/anl_d3_2018_toyota_camry_xle/61811012_Test_Data.txt \
+	  --warm 61811012_Test_Data.txt -o diagrams/vehicles/camry_2018_diagnosed.xml \
+	  --plots doc/img > doc/diagnose_camry.txt
+.PHONY: update-diagnosed
 .PHONY: validate
 
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc \
-	tests/scripts tests/lsan.supp
+	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
+	tests/validate/validate_diagnosed_camry.sh
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a
 # VPATH build.

@@ -28,6 +28,10 @@ PKG_CHECK_MODULES([GV], [libcgraph >= 2.40 libgvc >= 2.40], [],
   [AC_MSG_ERROR([Graphviz cgraph/gvc development files not found: install the Debian package libgraphviz-dev])])
 
 AC_SEARCH_LIBS([sqrt], [m])
+dnl POSIX threads: `alphasim diagnose` runs its simulations in parallel
+
+AC_SEARCH_LIBS([pthread_create], [pthread], [],
+  [AC_MSG_ERROR([POSIX threads not found (glibc provides them: install build-essential)])])
 
 dnl Sanitizer build used by CI: ./configure --enable-sanitizers
 AC_ARG_ENABLE([sanitizers],

@@ -20,6 +20,8 @@ static const char dot_help[] =
     "A diagram that loads but does not compile is still drawn: the blocks of an algebraic\n"
     "loop are outlined in red (and the wires that close it), unconnected inputs are red\n"
     "ports. The picture is written, then the error is printed and the exit status is 2.\n"
+    "Effect blocks (category 'effect', added by 'alphasim diagnose') have a thick orange\n"
+    "border and an orange fill.\n"
     "A diagram that cannot be loaded at all (malformed XML, an unknown block type or\n"
     "parameter, a wire to an unknown block) writes nothing: error and exit status 2.\n\n"
     "  -o, --output FILE      the picture (required)\n"

@@ -270,6 +270,10 @@ int cmd_test(int argc, char **argv) {
                  : vintage >= 0              ? (pr_vintage)vintage
                                              : PR_PRESENT;
   pr_cold_start(res->vintage, &res->cold_bag1, &res->cold_bag2);
+  if (res->test[PR_FTP].done && res->test[PR_FTP].cold_simulated) {
+    res->cold_simulated = 1;
+    res->cold_bag1 = res->cold_bag2 = 0;
+  }
   if (combined) pr_results_combine(res);
   if (json)
     pr_report_json(stdout, res);

@@ -26,6 +26,10 @@ static const cli_cmd commands[] = {
      "build an engine fuel map from measured points, or draw its efficiency map", cmd_map},
     {"plot", "RESULT.csv -o OUT.png|svg [--kind speed|gear|fuel|operating] [--map MAP.csv]",
      "draw a vehicle run: speed, gear and lockup, fuel, operating points", cmd_plot},
+    {"diagnose", "VEHICLE.xml MEASURED.csv [MORE.csv ...] [-o NEW.xml] [--json] [options]",
+     "find the residual against measured tests, add the effects that explain it", cmd_diagnose},
+    {"synth", "VEHICLE.xml --cycle NAME --effect NAME [--param K=V]... -o MEASURED.csv",
+     "write a synthetic measured test: the model plus effects it does not declare", cmd_synth},
     {NULL, NULL, NULL, NULL},
 };
 

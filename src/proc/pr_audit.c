@@ -10,7 +10,7 @@ const char *const pr_audit_input_names[PR_AU_N] = {
     "fuel",   "battery_stored", "battery_loss", "engine",   "road",        "grade",
     "brakes", "acc_mech",       "acc_elec",     "starter",  "alternator",  "launch",
     "pump",   "spin",           "gear",         "final_drive", "tire_slip", "ke_vehicle",
-    "ke_rotating", "pe",
+    "ke_rotating", "pe", "effects",
 };
 
 void pr_audit_add(pr_audit *a, const double a0[PR_AU_N], const double a1[PR_AU_N],
@@ -69,10 +69,15 @@ void pr_audit_compute(pr_audit *a) {
   a->driveline_J = a->launch_J + a->gearbox_J + a->final_drive_J + a->tire_slip_J;
 
   a->net_ke_J = d[PR_AU_KE_VEHICLE] + d[PR_AU_KE_ROTATING];
+  a->effects_J = d[PR_AU_EFFECTS];
   a->total_loss_J = a->road_J + a->gradient_J + a->brakes_J + a->accessories_J +
-                    a->driveline_J + a->net_ke_J;
+                    a->driveline_J + a->net_ke_J + a->effects_J;
   a->error_J = a->usable_J - a->total_loss_J;
   a->conservation_pct = a->usable_J != 0 ? 100 * a->total_loss_J / a->usable_J : NAN;
+}
+
+int pr_audit_has_effects(const pr_audit *a) {
+  return (a->connected & BIT(PR_AU_EFFECTS)) && a->d_J[PR_AU_EFFECTS] != 0;
 }
 
 /* One line: label, value in kJ, optionally a share of base in %, and a mark when none of
@@ -142,6 +147,8 @@ void pr_audit_print(FILE *f, const pr_audit *a, const char *title) {
   line(f, 2, "Gear/Inertia Loss", a->gear_J, B, 1, BIT(PR_AU_GEAR), c);
   line(f, 1, "Final Drive", a->final_drive_J, B, 1, BIT(PR_AU_FINAL_DRIVE), c);
   line(f, 1, "Tire Slip", a->tire_slip_J, B, 1, BIT(PR_AU_TIRE_SLIP), c);
+  if (pr_audit_has_effects(a))
+    line(f, 0, "Effects (diagnosed)", a->effects_J, B, 1, BIT(PR_AU_EFFECTS), c);
   line(f, 0, "Net System Kinetic Energy Change", a->net_ke_J, B, 1,
        BIT(PR_AU_KE_VEHICLE) | BIT(PR_AU_KE_ROTATING), c);
   fputc('\n', f);

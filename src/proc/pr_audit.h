@@ -26,6 +26,7 @@ typedef enum pr_audit_in {
   PR_AU_KE_VEHICLE,
   PR_AU_KE_ROTATING,
   PR_AU_PE,
+  PR_AU_EFFECTS,       /* appended: energy taken by diagnosed effects (doc/effects.md) */
   PR_AU_N
 } pr_audit_in;
 
@@ -47,6 +48,7 @@ typedef struct pr_audit {
   double starter_J, alternator_J, battery_charge_J, acc_elec_J, acc_mech_J, accessories_J;
   double launch_J, pump_J, spin_J, gear_J, gearbox_J, final_drive_J, tire_slip_J, driveline_J;
   double net_ke_J;
+  double effects_J;          /* diagnosed effects; printed only when wired and nonzero */
   double total_loss_J, error_J, conservation_pct;
 } pr_audit;
 
@@ -61,6 +63,9 @@ void pr_audit_add(pr_audit *a, const double a0[PR_AU_N], const double a1[PR_AU_N
                   unsigned connected);
 /* The report lines from d_J. */
 void pr_audit_compute(pr_audit *a);
+/* Nonzero when the effects line is reported: its input is wired and took energy (a vehicle
+ * whose effect ports keep their defaults books exactly 0 there, and its report is unchanged). */
+int pr_audit_has_effects(const pr_audit *a);
 /* Print the report (Figure 2's layout, kJ and %); title names the cycle. */
 void pr_audit_print(FILE *f, const pr_audit *a, const char *title);
 

@@ -10,7 +10,7 @@
 #define PR_MEAS_MAX_SPIKE 64
 
 /* What to read and how. Zero-initialise; NULL column names mean "recognise" (the Argonne D3
- * names, then the generic ones: see pr_meas.c). */
+ * names, then the generic ones: see pr_meas.c and doc/measured.md). */
 typedef struct pr_meas_opts {
   const char *time_col;          /* --time COLUMN */
   const char *speed_col;         /* --speed COLUMN */
@@ -24,6 +24,9 @@ typedef struct pr_meas_opts {
   const char *phases;            /* --phases "NAME:T0-T1,NAME:T0-T1,..." in file time (s), or
                                     NULL: runs and phases from the speed trace */
   double soak_min_s;             /* engine-off time that ends a run (0: PR_MEAS_SOAK_MIN_S) */
+  double d3_density_kg_m3;       /* density used for the Argonne D3 fuel column
+                                    (Eng_FuelFlow_Direct_DI, Tier 2 test fuel) when
+                                    density_kg_m3 is not given; <= 0: none */
   const char *const *ref_cycles; /* NULL-terminated cycle CSV paths (time, speed) to recognise
                                     runs by (UDDS, HWFET, US06 from data/cycles); may be NULL */
 } pr_meas_opts;
@@ -47,7 +50,7 @@ typedef struct pr_meas_run {
 
 /* A phase: a reported interval inside one run (a bag). */
 typedef struct pr_meas_phase {
-  char name[24];        /* "bag1".."bag4" for UDDS runs, "hwfet", "us06_city", "run2", ... */
+  char name[24];        /* "bag1".."bag4", "udds3_a" for UDDS runs, "hwfet", "us06", "run2" */
   int run;              /* index into run[] */
   double t0, t1;        /* file time, s */
 } pr_meas_phase;
@@ -75,26 +78,30 @@ typedef struct pr_meas {
   int fuel_volumetric;  /* the fuel column was a volume flow */
   double density_kg_m3; /* the density used (0 if none) */
   double dt_s;          /* median sample interval */
+  long nfuel_clipped;   /* fuel readings from -0.05 g/s to 0 (meter noise) read as 0 */
   int nrun;
   pr_meas_run run[PR_MEAS_MAX_RUN];
   int nphase;
   pr_meas_phase phase[PR_MEAS_MAX_PHASE];
-  int nspike;
+  int nspike;           /* spikes stored in spike[] (at most PR_MEAS_MAX_SPIKE) */
+  int nspike_total;     /* spikes found (more than nspike when spike[] is full) */
   pr_meas_spike spike[PR_MEAS_MAX_SPIKE];
 } pr_meas;
 
-/* Read and check a measured test. Errors, each "FILE:LINE: message" naming the row (file
- * line) and column where there is one, and -1: missing file, a column missing or not found
- * (the message lists the columns the file has), a non-numeric, empty, NaN or infinite cell,
- * time not strictly increasing (duplicate or backwards), a gap longer than PR_MEAS_MAX_DT_S,
- * a speed or fuel column of the wrong dimension, negative fuel or speed, a volumetric fuel
- * column without a density, a bad --phases text or a phase outside the data, fewer than 10
- * samples. */
+/* Read and check a measured test (o may be NULL: all defaults). Errors, each "FILE:LINE:
+ * message" naming the row (file line) and column where there is one, and -1, *m left empty:
+ * missing file, no data rows, a ragged row, a column missing or not found (the message lists
+ * the columns the file has), a non-numeric, empty, NaN or infinite cell, time not strictly
+ * increasing (duplicate or backwards), a gap longer than PR_MEAS_MAX_DT_S, a column without a
+ * unit or of the wrong dimension, negative fuel or speed, a volumetric fuel column without a
+ * density, fewer than 10 samples, no run (engine off throughout) or more than PR_MEAS_MAX_RUN,
+ * a reference cycle that cannot be read, a bad --phases text or a phase outside the data or
+ * outside one run, more than PR_MEAS_MAX_PHASE phases. */
 int pr_meas_read(const char *path, const pr_meas_opts *o, pr_meas *m, bd_err *e);
 void pr_meas_free(pr_meas *m);
 
-/* Trapezoid integrals over [t0, t1] (file time; samples inside, the ends interpolated):
- * fuel in kg and distance in m. */
+/* Trapezoid integrals over [t0, t1] (file time; samples inside, the ends interpolated; the
+ * interval clipped to the data): fuel in kg and distance in m. */
 double pr_meas_fuel_kg(const pr_meas *m, double t0_s, double t1_s);
 double pr_meas_distance_m(const pr_meas *m, double t0_s, double t1_s);
 

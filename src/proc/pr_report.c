@@ -121,7 +121,10 @@ void pr_report_print(FILE *f, const pr_results *res, int audits) {
              "%.3f MJ/kg (%.0f BTU/lb); %.1f g CO2 per gallon at CFR mpg (40 CFR 600.113)\n",
           fu->name, fu->specific_gravity, fu->carbon_weight_fraction, fu->nhv_J_per_kg / 1e6,
           pr_fuel_nhv_btu_per_lb(fu), pr_fuel_cfr_co2_g_per_gal(fu));
-  if (res->test[PR_FTP].done)
+  if (res->test[PR_FTP].done && res->cold_simulated)
+    fprintf(f, "cold start: simulated by the vehicle's cold_start effect (bags 1-2 after a "
+               "12 h soak, bag 3 after 10 min); no Table 6 adjustment\n");
+  else if (res->test[PR_FTP].done)
     fprintf(f, "cold start (vintage %s, paper Table 6): bag 1 fuel +%.1f %%, bag 2 fuel "
                "+%.1f %%, applied after simulation\n",
             pr_vintage_name(res->vintage), 100 * res->cold_bag1, 100 * res->cold_bag2);
@@ -293,6 +296,7 @@ static void jaudit(FILE *f, int ind, const pr_audit *a) {
   jkv(f, i2, &first, "gear_inertia_loss_kJ", a->gear_J / 1000);
   jkv(f, i2, &first, "final_drive_kJ", a->final_drive_J / 1000);
   jkv(f, i2, &first, "tire_slip_kJ", a->tire_slip_J / 1000);
+  if (pr_audit_has_effects(a)) jkv(f, i2, &first, "effects_diagnosed_kJ", a->effects_J / 1000);
   jkv(f, i2, &first, "net_kinetic_energy_change_kJ", a->net_ke_J / 1000);
   jkv(f, i2, &first, "total_loss_kJ", a->total_loss_J / 1000);
   jkv(f, i2, &first, "simulation_error_kJ", a->error_J / 1000);
@@ -301,7 +305,7 @@ static void jaudit(FILE *f, int ind, const pr_audit *a) {
   fputc('[', f);
   int n = 0;
   for (int i = 0; i < PR_AU_N; i++)
-    if (!(a->connected & (1u << i))) {
+    if (!(a->connected & (1u << i)) && i != PR_AU_EFFECTS) { /* effects: optional by nature */
       fputs(n++ ? ", " : "", f);
       jstr(f, pr_audit_input_names[i]);
     }
@@ -340,6 +344,8 @@ void pr_report_json(FILE *f, const pr_results *res) {
     jstr(f, pr_vintage_name(res->vintage));
     jkv(f, 4, &ff, "bag1_pct", 100 * res->cold_bag1);
     jkv(f, 4, &ff, "bag2_pct", 100 * res->cold_bag2);
+    jkey(f, 4, &ff, "simulated");
+    fputs(res->cold_simulated ? "true" : "false", f);
     fputs("\n  }", f);
   }
   jkey(f, 2, &first, "tests");

@@ -37,12 +37,14 @@ struct pr_model {
   int have_prev, got0, got1, have_x0;
   double prev_t, prev[PR_AU_N], x0;
   long overflow;             /* samples beyond the reserved capacity (should be 0) */
+  int nwatch;                /* pr_model_watch signals */
+  const double *watch[PR_MAX_WATCH];
 };
 
 /* ---- loading ------------------------------------------------------------------------------- */
 
-static int root_has_param(const char *path, const char *name, int *has, bd_err *e) {
-  bd_nl_set *nl = bd_nl_load(path, e);
+static int root_has_param(const pr_vehicle *v, const char *name, int *has, bd_err *e) {
+  bd_nl_set *nl = bd_nl_load_text(v->path, v->text, v->text_len, e);
   if (!nl) return -1;
   *has = 0;
   for (int i = 0; i < nl->root->nparams; i++)
@@ -66,7 +68,7 @@ pr_model *pr_model_load(const pr_vehicle *v, const char *cycle_csv, double stop_
       return NULL;
     }
   int has = 0;
-  if (root_has_param(v->path, "cycle", &has, e)) return NULL;
+  if (root_has_param(v, "cycle", &has, e)) return NULL;
   if (!has) {
     bd_err_set(e, v->path, 0, "the vehicle diagram has no root parameter 'cycle' (alphasim "
                "test sets it to each drive cycle's CSV file, which the diagram's timeseries "
@@ -93,6 +95,8 @@ pr_model *pr_model_load(const pr_vehicle *v, const char *cycle_csv, double stop_
   o.start = start;
   o.stop = stop;
   o.step = v->step;
+  o.text = v->text;
+  o.text_len = v->text_len;
   pm->m = bd_model_load(v->path, &o, e);
   if (!pm->m) goto fail;
   const int nb = bd_model_nblocks(pm->m);
@@ -157,7 +161,25 @@ pr_vintage pr_model_vintage(const pr_model *pm) {
 
 int pr_model_has_audit(const pr_model *pm) { return pm->audit != NULL; }
 
+int pr_model_has_type(const pr_model *pm, const char *type) {
+  const int nb = bd_model_nblocks(pm->m);
+  for (int i = 0; i < nb; i++)
+    if (!strcmp(bd_model_block(pm->m, i)->type->name, type)) return 1;
+  return 0;
+}
+
 int pr_model_nlog(const pr_model *pm) { return bd_model_nlog(pm->m); }
+
+int pr_model_watch(pr_model *pm, const char *name, bd_err *e) {
+  if (pm->nwatch >= PR_MAX_WATCH)
+    return bd_err_set(e, bd_model_name(pm->m), 0, "more than %d watched signals", PR_MAX_WATCH);
+  int w = 0;
+  const double *p = bd_model_signal(pm->m, name, &w);
+  if (!p || w < 1)
+    return bd_err_set(e, bd_model_name(pm->m), 0, "no signal '%s' to watch", name);
+  pm->watch[pm->nwatch] = p;
+  return pm->nwatch++;
+}
 
 /* ---- running -------------------------------------------------------------------------------- */
 
@@ -185,10 +207,11 @@ static int observe(void *ctx, double t, long k) {
   pr_run *r = pm->run;
   const bd_block *b = pm->meter;
 #define IN(i) (b->u[pm->mi[i]][0])
-  if (r->tr.n < r->tr.cap)
+  if (r->tr.n < r->tr.cap) {
+    for (int i = 0; i < pm->nwatch; i++) r->watch[i][r->tr.n] = *pm->watch[i];
     pr_trace_push(&r->tr, t, IN(TM_VT), IN(TM_V), IN(TM_X), IN(TM_FUEL), IN(TM_GEAR),
                   IN(TM_WENG), IN(TM_TENG));
-  else
+  } else
     pm->overflow++;
   if (pm->audit) {
     double cur[PR_AU_N];
@@ -237,6 +260,10 @@ int pr_model_run(pr_model *pm, double until_s, double at0, double at1, const cha
   pm->overflow = 0;
   const long cap = (long)ceil((pm->until - pm->t0) / pm->h) + 4;
   if (pr_trace_reserve(&r->tr, cap)) return bd_err_set(e, NULL, 0, "out of memory");
+  r->nwatch = pm->nwatch;
+  for (int i = 0; i < pm->nwatch; i++)
+    if (!(r->watch[i] = malloc(sizeof(double) * (size_t)cap)))
+      return bd_err_set(e, NULL, 0, "out of memory");
   if (bd_model_set_output(pm->m, series_csv, e)) return -1;
   bd_model_set_observer(pm->m, observe, pm);
   int rc = bd_model_run(pm->m, e);
@@ -259,10 +286,21 @@ int pr_model_run(pr_model *pm, double until_s, double at0, double at1, const cha
 }
 
 void pr_run_free(pr_run *r) {
-  if (r) pr_trace_free(&r->tr);
+  if (!r) return;
+  pr_trace_free(&r->tr);
+  for (int i = 0; i < r->nwatch; i++) free(r->watch[i]);
+  r->nwatch = 0;
 }
 
 /* ---- tests ---------------------------------------------------------------------------------- */
+
+double pr_run_soak_s(pr_test_id id, int run) {
+  /* FTP-75: the cold start after a 12-36 h soak (40 CFR 86.132; 12 h taken), bag 3 after the
+   * 10-minute hot soak (40 CFR 86.130); HWFET and US06 follow a preconditioning drive (40 CFR
+   * 600.111): warm */
+  if (id == PR_FTP) return run == 0 ? 43200.0 : 600.0;
+  return 0;
+}
 
 char *pr_series_path(const pr_opts *o, pr_test_id id, int run) {
   assert(o->series_dir && run < pr_tests[id].nrun);
@@ -351,6 +389,7 @@ int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_re
   pr_model *pm = NULL;
   pr_run run = {0};
   char *series = NULL;
+  const char **set = NULL; /* the user's overrides and the run's soak */
   int rc = -1;
   char *cycle_path = join(o->data_dir, d->cycle_file);
   if (!cycle_path) goto oom;
@@ -360,7 +399,20 @@ int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_re
                pr_cycle_end_s(&cyc), d->title, d->cycle_end_s);
     goto done;
   }
-  pm = pr_model_load(v, cycle_path, d->cycle_end_s, e);
+  /* A vehicle with a root parameter `soak` (the engine-off time before a run, read by its
+   * cold_start effect) is loaded for each run with that run's soak. */
+  int has_soak = 0;
+  if (root_has_param(v, "soak", &has_soak, e)) goto done;
+  set = malloc(sizeof(char *) * (size_t)(v->nset + 1));
+  if (!set) goto oom;
+  for (int i = 0; i < v->nset; i++) set[i] = v->set[i];
+  pr_vehicle vs = *v;
+  vs.set = set;
+  vs.nset = v->nset + has_soak;
+  char soak[64];
+  set[v->nset] = soak;
+  snprintf(soak, sizeof soak, "soak=%.17g", pr_run_soak_s(id, 0));
+  pm = pr_model_load(&vs, cycle_path, d->cycle_end_s, e);
   if (!pm) goto done;
   if (o->series_dir && pr_model_nlog(pm) == 0) {
     bd_err_set(e, v->path, 0, "--series: the vehicle diagram logs no signals (add <log> "
@@ -369,8 +421,14 @@ int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_re
   }
   double adj[PR_MAX_PHASE] = {0};
   r->vintage = o->vintage >= 0 ? (pr_vintage)o->vintage : pr_model_vintage(pm);
-  if (id == PR_FTP) pr_cold_start(r->vintage, &adj[0], &adj[1]);
+  r->cold_simulated = has_soak && pr_model_has_type(pm, "cold_start");
+  if (id == PR_FTP && !r->cold_simulated) pr_cold_start(r->vintage, &adj[0], &adj[1]);
   for (int k = 0; k < d->nrun; k++) {
+    if (k > 0 && has_soak) { /* the next run's soak */
+      pr_model_free(pm);
+      snprintf(soak, sizeof soak, "soak=%.17g", pr_run_soak_s(id, k));
+      if (!(pm = pr_model_load(&vs, cycle_path, d->cycle_end_s, e))) goto done;
+    }
     /* the run goes on for the tolerance band's window after its last phase, if it can */
     const double end = d->run_end_s[k], until = fmin(end + PR_BAND_WINDOW_S, d->cycle_end_s);
     if (o->series_dir && !(series = pr_series_path(o, id, k))) goto oom;
@@ -403,6 +461,7 @@ int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_re
 oom:
   bd_err_set(e, NULL, 0, "out of memory");
 done:
+  free(set);
   pr_run_free(&run);
   free(series);
   pr_model_free(pm);

@@ -14,7 +14,12 @@ typedef struct pr_vehicle {
   const char *const *set;  /* the user's NAME=EXPR overrides of root parameters */
   int nset;
   const char *step;        /* solver step override (seconds, text), or NULL: the diagram's */
+  const char *text;        /* the diagram's XML in memory (NULL: read path), as bd_opts.text */
+  size_t text_len;
 } pr_vehicle;
+
+/* Most extra signals one model records besides the test meter's (pr_model_watch). */
+#define PR_MAX_WATCH 32
 
 /* ---- one loaded model ----------------------------------------------------------------------- */
 
@@ -26,6 +31,8 @@ typedef struct pr_run {
   int has_audit;
   unsigned audit_connected;           /* bit i: energy_audit input i is wired */
   double audit0[PR_AU_N], audit1[PR_AU_N]; /* audit inputs at the window's start and end */
+  int nwatch;                         /* watched signals (pr_model_watch), in order */
+  double *watch[PR_MAX_WATCH];        /* their values at every major step (tr.n each) */
 } pr_run;
 
 /* Check the vehicle diagram's conventions, then load it with cycle=cycle_csv, running from
@@ -37,6 +44,10 @@ int pr_model_has_audit(const pr_model *pm);
 pr_vintage pr_model_vintage(const pr_model *pm);
 /* Logged signals of the vehicle diagram (what a series CSV would hold). */
 int pr_model_nlog(const pr_model *pm);
+/* Also record signal `name` (a block output or subsystem outport, as bd_model_signal; first
+ * element) at every major step of the runs that follow, into pr_run.watch[index]. Returns the
+ * index, or -1 with e set (unknown signal, too many). */
+int pr_model_watch(pr_model *pm, const char *name, bd_err *e);
 /* Run once, from the diagram's initial state, until until_s (or the model's stop time);
  * record the meter's inputs, and the audit inputs at audit_t0_s and audit_t1_s. series_csv:
  * where to write the diagram's log (NULL: nowhere). r is reset first. */
@@ -58,7 +69,15 @@ typedef struct pr_opts {
 /* Series file of run `run` of test id: DIR/<run name>.csv<suffix> (malloc'd). */
 char *pr_series_path(const pr_opts *o, pr_test_id id, int run);
 
-/* Run test id (all its runs) and compute its results into r. */
+/* The engine-off time before run `run` of test id, s, for vehicles with a root parameter
+ * `soak` (the cold_start effect): FTP 12 h then 10 min, other tests 0 (warm). */
+double pr_run_soak_s(pr_test_id id, int run);
+/* Nonzero when the model has a block of type `type`. */
+int pr_model_has_type(const pr_model *pm, const char *type);
+
+/* Run test id (all its runs) and compute its results into r. A vehicle that has a root
+ * parameter `soak` gets each run's soak (pr_run_soak_s); with a cold_start block too, it
+ * simulates its cold start and the FTP takes no Table 6 adjustment (r->cold_simulated). */
 int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_result *r,
                 bd_err *e);
 /* The combined result, when FTP and HWFET are both in res. */

@@ -130,6 +130,8 @@ typedef struct pr_test_result {
   pr_audit audit;           /* summed over the test's runs */
   pr_perf perf;             /* PR_PERF only */
   pr_vintage vintage;       /* the cold-start vintage the test used (FTP) */
+  int cold_simulated;       /* the vehicle simulates its cold start (a cold_start effect with
+                               the root parameter soak): no Table 6 adjustment */
 } pr_test_result;
 
 typedef struct pr_results {
@@ -137,6 +139,7 @@ typedef struct pr_results {
   pr_fuel fuel;
   pr_vintage vintage;
   double cold_bag1, cold_bag2;
+  int cold_simulated;       /* as pr_test_result's, for the FTP */
   pr_test_result test[PR_NTEST];
   int has_combined;
   pr_weighted combined;

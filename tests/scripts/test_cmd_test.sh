@@ -50,7 +50,7 @@ d = json.load(open(sys.argv[1]))
 t = d["tests"]
 assert d["format"] == "alphasim-test/1"
 assert d["fuel"]["name"] == "tier2_cert" and abs(d["fuel"]["cfr_co2_g_per_gal"] - 8887) < 9
-assert d["cold_start"] == {"vintage": "future", "bag1_pct": 11, "bag2_pct": 0}
+assert d["cold_start"] == {"vintage": "future", "bag1_pct": 11, "bag2_pct": 0, "simulated": False}
 b = t["ftp"]["phases"]
 assert [p["name"] for p in b] == ["bag1", "bag2", "bag3"]
 assert abs(b[0]["distance_mi"] - (3.591 + 15 / 3600)) < 6e-4

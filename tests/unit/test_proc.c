@@ -331,6 +331,30 @@ static void audit_figure2(void) {
   pr_audit_add(&g, a0, p1, 1u << PR_AU_PE);
   pr_audit_compute(&g);
   CHECK_NEAR(g.gradient_J, 500, 0);
+  /* the effects line (diagnosed effects): a loss in the total, printed only when wired and
+   * nonzero, so the report of a vehicle without effects is unchanged */
+  CHECK(!strstr(buf, "Effects (diagnosed)"));
+  CHECK(!pr_audit_has_effects(&a)); /* wired (~0u) but zero */
+  pr_audit e = {0};
+  double e1[PR_AU_N];
+  memcpy(e1, a1, sizeof e1);
+  e1[PR_AU_EFFECTS] = 1000e3;
+  e1[PR_AU_ENGINE] += 1000e3; /* the effect's energy came from the engine */
+  pr_audit_add(&e, a0, e1, ~0u);
+  pr_audit_compute(&e);
+  CHECK(pr_audit_has_effects(&e));
+  CHECK_NEAR(e.effects_J, 1000e3, 0);
+  CHECK_NEAR(e.total_loss_J, 47757.20e3 + 1000e3, 1e-3);
+  CHECK_NEAR(e.error_J, -6.67e3, 1e-3); /* the balance is as before */
+  char ebuf[8192] = "";
+  f = fmemopen(ebuf, sizeof ebuf - 1, "w");
+  pr_audit_print(f, &e, "effects");
+  fclose(f);
+  CHECK_HAS(ebuf, "Effects (diagnosed)                      =       1000.00 kJ      2.05 %");
+  pr_audit u = {0};
+  pr_audit_add(&u, a0, e1, ~0u & ~(1u << PR_AU_EFFECTS)); /* not wired: not reported */
+  pr_audit_compute(&u);
+  CHECK(!pr_audit_has_effects(&u));
 }
 
 int main(void) {

@@ -1,0 +1,791 @@
+/* pr_diag_sim.c: the vehicle on the measured speed traces: cycle files from the measured runs,
+ * diagram texts with effects, parallel simulation jobs, the measurement chain (lag and
+ * averaging of the fuel meter) and the simulated fuel on the measured grid. */
+#include <assert.h>
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "pr_diag_int.h"
+#include "pr_edit.h"
+
+/* ---- tests ---------------------------------------------------------------------------------- */
+
+static const char *base_name(const char *p) {
+  const char *s = strrchr(p, '/');
+  return s ? s + 1 : p;
+}
+
+/* Write run r of file f's driver trace (f->u), or with plain the measured speed (f->vm), as
+ * a cycle CSV. */
+static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/f%d_run%d%s.csv", D->tmpdir, (int)(f - D->f), r + 1,
+           plain ? "_measured" : "");
+  FILE *o = fopen(path, "w");
+  if (!o) return bd_err_set(e, path, 0, "cannot write the trace: %s", strerror(errno));
+  fprintf(o, "# %s for %s, run %d (file time %.3f s at t = 0)\ntime[s],speed[m/s]\n",
+          plain ? "measured speed" : "driver trace", f->m.path, r + 1, f->m.run[r].t0);
+  const double *y = plain ? f->vm[r] : f->u[r];
+  for (long k = 0; k < f->nu[r]; k++) fprintf(o, "%.9g,%.9g\n", f->tk[r][k], y[k]);
+  if (fclose(o) != 0) return bd_err_set(e, path, 0, "cannot write the trace");
+  char **dst = plain ? &f->plain[r] : &f->cycle[r];
+  free(*dst);
+  if (!(*dst = strdup(path))) return bd_err_set(e, NULL, 0, "out of memory");
+  return 0;
+}
+
+/* The driver trace of run r: a value at each measured sample (knot), linear in between; the
+ * first one is the measured speed. A smooth interpolant (Steffen's monotone cubic) of the
+ * measured speed on a finer grid was tried and made the replay worse: on the Camry following
+ * its own simulated speed, +1.2 % fuel and 0.107 g/s RMSE against -0.3 % and 0.041 g/s. */
+static int init_trace(dg_file *f, int r, bd_err *e) {
+  const pr_meas_run *run = &f->m.run[r];
+  const long n = run->i1 - run->i0 + 1;
+  f->u[r] = malloc(sizeof(double) * (size_t)n);
+  f->ubest[r] = malloc(sizeof(double) * (size_t)n);
+  f->vm[r] = malloc(sizeof(double) * (size_t)n);
+  f->tk[r] = malloc(sizeof(double) * (size_t)n);
+  if (!f->u[r] || !f->ubest[r] || !f->vm[r] || !f->tk[r])
+    return bd_err_set(e, NULL, 0, "out of memory");
+  f->nu[r] = n;
+  for (long j = 0; j < n; j++) {
+    f->tk[r][j] = f->m.t[run->i0 + j] - run->t0;
+    f->vm[r][j] = f->u[r][j] = f->m.v[run->i0 + j];
+  }
+  memcpy(f->ubest[r], f->u[r], sizeof(double) * (size_t)n);
+  f->urms[r] = INFINITY;
+  return 0;
+}
+
+/* y(t) of knots (tk, y), n of them, linear, held at the ends; *k a search hint. */
+static double knot_at(const double *tk, const double *y, long n, double t, long *k) {
+  if (t <= tk[0]) return y[0];
+  if (t >= tk[n - 1]) return y[n - 1];
+  while (*k > 0 && tk[*k] > t) (*k)--;
+  while (*k + 1 < n - 1 && tk[*k + 1] <= t) (*k)++;
+  return y[*k] + (y[*k + 1] - y[*k]) * (t - tk[*k]) / (tk[*k + 1] - tk[*k]);
+}
+
+static int is_warm(const pr_diag_opts *o, const char *path) {
+  for (int i = 0; i < o->nwarm; i++)
+    if (!strcmp(o->warm[i], "all") || !strcmp(o->warm[i], path) ||
+        !strcmp(base_name(o->warm[i]), base_name(path)))
+      return 1;
+  return 0;
+}
+
+/* Analysis samples: those inside a phase (each once, in time order). */
+static int analysis_samples(dg_file *f, bd_err *e) {
+  const pr_meas *m = &f->m;
+  f->ai = malloc(sizeof(long) * (size_t)m->n);
+  f->phase = malloc(sizeof(int) * (size_t)m->n);
+  f->arun = malloc(sizeof(int) * (size_t)m->n);
+  f->mode = malloc(sizeof(int) * (size_t)m->n);
+  f->band = malloc(sizeof(int) * (size_t)m->n);
+  f->before = malloc(sizeof(double) * (size_t)m->n);
+  f->after = malloc(sizeof(double) * (size_t)m->n);
+  if (!f->ai || !f->phase || !f->arun || !f->mode || !f->band || !f->before || !f->after)
+    return bd_err_set(e, NULL, 0, "out of memory");
+  if (m->w_eng) {
+    f->wb = malloc(sizeof(double) * (size_t)m->n);
+    f->wa = malloc(sizeof(double) * (size_t)m->n);
+    if (!f->wb || !f->wa) return bd_err_set(e, NULL, 0, "out of memory");
+  }
+  if (m->gear) {
+    f->gb = malloc(sizeof(double) * (size_t)m->n);
+    f->ga = malloc(sizeof(double) * (size_t)m->n);
+    if (!f->gb || !f->ga) return bd_err_set(e, NULL, 0, "out of memory");
+  }
+  for (long i = 0; i < m->n; i++) {
+    if (f->wb) f->wb[i] = f->wa[i] = NAN;
+    if (f->gb) f->gb[i] = f->ga[i] = NAN;
+  }
+  f->na = 0;
+  for (long i = 0; i < m->n; i++) {
+    f->before[i] = f->after[i] = NAN;
+    for (int p = 0; p < m->nphase; p++) {
+      const pr_meas_phase *ph = &m->phase[p];
+      const pr_meas_run *run = &m->run[ph->run];
+      if (i < run->i0 || i > run->i1) continue;
+      if (m->t[i] >= ph->t0 - 1e-9 && m->t[i] <= ph->t1 + 1e-9) {
+        f->phase[f->na] = p;
+        f->arun[f->na] = ph->run;
+        f->ai[f->na++] = i;
+        break;
+      }
+    }
+  }
+  if (f->na < 10)
+    return bd_err_set(e, m->path, 0, "fewer than 10 samples inside the phases");
+  return 0;
+}
+
+int dg_files_read(pr_diag *D, bd_err *e) {
+  const pr_diag_opts *o = &D->o;
+  const char *tmp = getenv("TMPDIR");
+  snprintf(D->tmpdir, sizeof D->tmpdir, "%s/alphasim-diagnose-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+  if (!mkdtemp(D->tmpdir)) {
+    int err = errno;
+    D->tmpdir[0] = '\0';
+    return bd_err_set(e, NULL, 0, "cannot create a temporary directory: %s", strerror(err));
+  }
+  for (int k = 0; k < o->nfiles + o->nvalidate; k++) {
+    const int val = k >= o->nfiles;
+    const char *path = val ? o->validate[k - o->nfiles] : o->files[k];
+    dg_file *f = &D->f[D->nf++];
+    if (pr_meas_read(path, &o->meas, &f->m, e)) return -1;
+    f->name = base_name(path);
+    f->validation = val;
+    f->warm = is_warm(o, path);
+    f->lag_s = f->win_s = 0;
+    for (int r = 0; r < f->m.nrun; r++)
+      if (init_trace(f, r, e) || write_cycle(D, f, r, 0, e) || write_cycle(D, f, r, 1, e))
+        return -1;
+    if (analysis_samples(f, e)) return -1;
+  }
+  D->N = 0;
+  for (int k = 0; k < D->nf; k++)
+    if (!D->f[k].validation) {
+      D->f[k].off = D->N;
+      D->N += D->f[k].na;
+    }
+  D->meas = malloc(sizeof(double) * (size_t)(D->N ? D->N : 1));
+  if (!D->meas) return bd_err_set(e, NULL, 0, "out of memory");
+  for (int k = 0; k < D->nf; k++) {
+    const dg_file *f = &D->f[k];
+    if (f->validation) continue;
+    for (long a = 0; a < f->na; a++) D->meas[f->off + a] = 1e3 * f->m.fuel[f->ai[a]];
+  }
+  return 0;
+}
+
+void dg_files_free(pr_diag *D) {
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    for (int r = 0; r < PR_MEAS_MAX_RUN; r++) {
+      if (f->cycle[r]) {
+        unlink(f->cycle[r]);
+        free(f->cycle[r]);
+      }
+      if (f->plain[r]) {
+        unlink(f->plain[r]);
+        free(f->plain[r]);
+      }
+      free(f->u[r]);
+      free(f->ubest[r]);
+      free(f->vm[r]);
+      free(f->tk[r]);
+    }
+    free(f->ai);
+    free(f->phase);
+    free(f->arun);
+    free(f->mode);
+    free(f->band);
+    free(f->before);
+    free(f->after);
+    free(f->wb);
+    free(f->wa);
+    free(f->gb);
+    free(f->ga);
+    pr_meas_free(&f->m);
+  }
+  if (D->tmpdir[0]) rmdir(D->tmpdir);
+  free(D->meas);
+  free(D->seg);
+  free(D->pidx);
+  free(D->pw);
+  free(D->dtv);
+  free(D->mseg);
+  free(D->tmpS);
+  D->nf = 0;
+}
+
+int dg_rewrite_cycles(pr_diag *D, int k, bd_err *e) {
+  for (int r = 0; r < D->f[k].m.nrun; r++)
+    if (write_cycle(D, &D->f[k], r, 0, e)) return -1;
+  return 0;
+}
+
+/* ---- diagram texts ---------------------------------------------------------------------------- */
+
+static void fmt_value(char *buf, size_t n, const pr_fx_param *p, double v) {
+  snprintf(buf, n, "%.6g", fabs(v) < 1e-9 * p->step ? 0.0 : v / p->scale);
+}
+
+/* Insert effect instance `in` named `name`: its block with parameters (written in the units
+ * of the library), its inputs and, wired, its outputs. */
+static int insert(const pr_diag *D, pr_edit *ed, const dg_inst *in, const char *name,
+                  bd_err *e) {
+  const pr_effect *fx = in->fx;
+  const char *pn[PR_FX_MAXP + 3], *pv[PR_FX_MAXP + 3], *pu[PR_FX_MAXP + 3];
+  char vals[PR_FX_MAXP][32], tname[32], tval[32];
+  int k = 0;
+  for (int p = 0; p < fx->nparam; p++) {
+    fmt_value(vals[p], sizeof vals[p], &fx->param[p], in->v[p]);
+    pn[k] = fx->param[p].name;
+    pv[k] = vals[p];
+    pu[k++] = fx->param[p].unit[0] ? fx->param[p].unit : NULL;
+  }
+  if (in->text_param) {
+    const char *eq = strchr(in->text_param, '=');
+    assert(eq);
+    snprintf(tname, sizeof tname, "%.*s", (int)(eq - in->text_param), in->text_param);
+    snprintf(tval, sizeof tval, "%s", eq + 1);
+    pn[k] = tname;
+    pv[k] = tval;
+    pu[k++] = NULL;
+  }
+  if (fx->soak) {
+    pn[k] = "soak";
+    pv[k] = "soak";
+    pu[k++] = NULL;
+  }
+  pn[k] = pv[k] = pu[k] = NULL;
+  return pr_effect_insert(ed, D->vehicle_inst, fx, name, pn, pv, pu, in->wired, e);
+}
+
+int dg_insert(const pr_diag *D, pr_edit *ed, const dg_inst *in, bd_err *e) {
+  char name[64];
+  if (in->name[0])
+    snprintf(name, sizeof name, "%s", in->name);
+  else if (pr_edit_unique_name(ed, in->fx->name, name, sizeof name))
+    return bd_err_set(e, D->o.vehicle, 0, "no free block name for effect '%s'", in->fx->name);
+  return insert(D, ed, in, name, e);
+}
+
+char *dg_text(const pr_diag *D, const dg_inst *in, int n, size_t *len, bd_err *e) {
+  pr_edit *ed = pr_edit_open(D->o.vehicle, e);
+  if (!ed) return NULL;
+  char *text = NULL;
+  if (pr_edit_param(ed, "soak", "43200", "s", "engine-off time before the run (diagnose)", e))
+    goto done;
+  for (int i = 0; i < n; i++)
+    if (dg_insert(D, ed, &in[i], e)) goto done;
+  text = pr_edit_text(ed, len, e);
+done:
+  pr_edit_free(ed);
+  return text;
+}
+
+/* ---- jobs ------------------------------------------------------------------------------------ */
+
+dg_job *dg_jobs_for(pr_diag *D, int validation, const char *text, size_t len,
+                    const char *const *watch, int nwatch, int keep, int plain, int *n) {
+  int cnt = 0;
+  for (int k = 0; k < D->nf; k++)
+    if (D->f[k].validation == validation) cnt += D->f[k].m.nrun;
+  dg_job *jobs = calloc((size_t)(cnt ? cnt : 1), sizeof *jobs);
+  if (!jobs) return NULL;
+  int j = 0;
+  for (int k = 0; k < D->nf; k++) {
+    if (D->f[k].validation != validation) continue;
+    for (int r = 0; r < D->f[k].m.nrun; r++, j++) {
+      dg_job *jb = &jobs[j];
+      jb->D = D;
+      jb->text = text;
+      jb->len = len;
+      jb->file = k;
+      jb->run = r;
+      jb->keep = keep;
+      jb->plain = plain;
+      assert(nwatch <= PR_MAX_WATCH);
+      jb->nwatch = nwatch;
+      for (int w = 0; w < nwatch; w++) snprintf(jb->watch[w], sizeof jb->watch[w], "%s", watch[w]);
+    }
+  }
+  *n = cnt;
+  return jobs;
+}
+
+void dg_job_free(dg_job *j) {
+  free(j->sim);
+  j->sim = NULL;
+  free(j->weng);
+  free(j->gear);
+  j->weng = j->gear = NULL;
+  for (int w = 0; w < PR_MAX_WATCH; w++) {
+    free(j->probe[w]);
+    j->probe[w] = NULL;
+  }
+  pr_run_free(&j->out);
+}
+
+/* The run's soak: the first run of a test is cold unless --warm, later ones the measured
+ * engine-off time. */
+static double run_soak(const dg_file *f, int r) {
+  if (r == 0) return f->warm ? 0 : DG_COLD_SOAK_S;
+  return f->m.run[r].soak_s >= 0 ? f->m.run[r].soak_s : DG_COLD_SOAK_S;
+}
+
+/* Cumulative fuel (kg) at time t (linear between steps), with a search hint. */
+static double cum_at(const double *t, const double *y, long n, double ts, long *k) {
+  if (ts <= t[0]) return y[0];
+  if (ts >= t[n - 1]) return y[n - 1];
+  while (*k > 0 && t[*k] > ts) (*k)--;
+  while (*k + 1 < n - 1 && t[*k + 1] <= ts) (*k)++;
+  const double f = (ts - t[*k]) / (t[*k + 1] - t[*k]);
+  return y[*k] + f * (y[*k + 1] - y[*k]);
+}
+
+/* The meter's reading at run time ts of a cumulative quantity y (kg): the average over the
+ * window [ts - lag - win, ts - lag], or the rate at ts - lag for win 0; g/s. */
+static double meter(const double *t, const double *y, long n, double ts, double lag, double win,
+                    long *k) {
+  const double tb = ts - lag;
+  if (win > 1e-9) {
+    long k0 = *k;
+    const double a = cum_at(t, y, n, tb - win, &k0);
+    const double b = cum_at(t, y, n, tb, k);
+    return 1e3 * (b - a) / win;
+  }
+  const double h = t[1] - t[0];
+  long k0 = *k;
+  const double a = cum_at(t, y, n, tb - h, &k0);
+  const double b = cum_at(t, y, n, tb + h, k);
+  return 1e3 * (b - a) / (2 * h);
+}
+
+/* Resample a job's run onto its samples with the file's chain. */
+void dg_resample(const pr_diag *D, dg_job *j) {
+  const dg_file *f = &D->f[j->file];
+  const pr_meas_run *run = &f->m.run[j->run];
+  const pr_trace *tr = &j->out.tr;
+  const long ns = run->i1 - run->i0 + 1;
+  free(j->sim);
+  j->sim = malloc(sizeof(double) * (size_t)ns);
+  double *acc = NULL;
+  if (j->nwatch) acc = malloc(sizeof(double) * (size_t)tr->n);
+  if (!j->sim || (j->nwatch && !acc)) {
+    j->rc = bd_err_set(&j->err, NULL, 0, "out of memory");
+    free(acc);
+    return;
+  }
+  long k = 0;
+  for (long i = 0; i < ns; i++)
+    j->sim[i] = meter(tr->t, tr->m_fuel, tr->n, f->m.t[run->i0 + i] - run->t0, f->lag_s,
+                      f->win_s, &k);
+  /* the optional channels, as sampled (no meter chain) */
+  if (f->m.w_eng && !j->weng && (j->weng = malloc(sizeof(double) * (size_t)ns)))
+    for (long i = 0; i < ns; i++)
+      j->weng[i] = pr_trace_at(tr, tr->w_eng, f->m.t[run->i0 + i] - run->t0);
+  if (f->m.gear && !j->gear && (j->gear = malloc(sizeof(double) * (size_t)ns)))
+    for (long i = 0; i < ns; i++) { /* the engaged gear at the sample's step */
+      const double t = f->m.t[run->i0 + i] - run->t0;
+      long a = 0, b = tr->n - 1;
+      while (b - a > 1) {
+        const long c = (a + b) / 2;
+        if (tr->t[c] <= t) a = c;
+        else b = c;
+      }
+      j->gear[i] = tr->gear[a];
+    }
+  for (int w = 0; w < j->nwatch; w++) {
+    /* the fuel the probe would add: integral of fuel rate x probe output */
+    const double *u = j->out.watch[w];
+    acc[0] = 0;
+    for (long s = 0; s + 1 < tr->n; s++)
+      acc[s + 1] = acc[s] + (tr->m_fuel[s + 1] - tr->m_fuel[s]) * 0.5 * (u[s] + u[s + 1]);
+    free(j->probe[w]);
+    j->probe[w] = malloc(sizeof(double) * (size_t)ns);
+    if (!j->probe[w]) {
+      j->rc = bd_err_set(&j->err, NULL, 0, "out of memory");
+      break;
+    }
+    k = 0;
+    for (long i = 0; i < ns; i++)
+      j->probe[w][i] = meter(tr->t, acc, tr->n, f->m.t[run->i0 + i] - run->t0, f->lag_s,
+                             f->win_s, &k);
+  }
+  free(acc);
+}
+
+void dg_scatter(const pr_diag *D, const dg_job *j, const double *src, double *dst) {
+  const pr_meas_run *run = &D->f[j->file].m.run[j->run];
+  for (long i = run->i0; i <= run->i1; i++) dst[i] = src[i - run->i0];
+}
+
+static void job_exec(dg_job *j) {
+  const pr_diag *D = j->D;
+  const dg_file *f = &D->f[j->file];
+  const pr_meas_run *run = &f->m.run[j->run];
+  const char *set[64];
+  char soak[64];
+  int ns = 0;
+  for (int i = 0; i < D->o.nset && ns < 62; i++) set[ns++] = D->o.set[i];
+  snprintf(soak, sizeof soak, "soak=%.17g", run_soak(f, j->run));
+  set[ns++] = soak;
+  pr_vehicle v = {D->o.vehicle, D->o.registry, set, ns, NULL, j->text, j->len};
+  const double stop = run->t1 - run->t0;
+  pr_model *pm = pr_model_load(&v, j->plain ? f->plain[j->run] : f->cycle[j->run], stop,
+                               &j->err);
+  if (!pm) {
+    j->rc = -1;
+    return;
+  }
+  for (int w = 0; w < j->nwatch; w++)
+    if (pr_model_watch(pm, j->watch[w], &j->err) < 0) {
+      j->rc = -1;
+      pr_model_free(pm);
+      return;
+    }
+  j->rc = pr_model_run(pm, stop, 0, stop, NULL, &j->out, &j->err);
+  pr_model_free(pm);
+  if (j->rc) return;
+  if (!j->keep) {
+    dg_resample(D, j);
+    pr_run_free(&j->out);
+  }
+}
+
+typedef struct pool {
+  pthread_mutex_t mu;
+  dg_job *jobs;
+  int n, next;
+} pool;
+
+static void *worker(void *arg) {
+  pool *p = arg;
+  for (;;) {
+    pthread_mutex_lock(&p->mu);
+    const int i = p->next < p->n ? p->next++ : -1;
+    pthread_mutex_unlock(&p->mu);
+    if (i < 0) return NULL;
+    job_exec(&p->jobs[i]);
+  }
+}
+
+static double wall_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e) {
+  const double t0 = wall_s();
+  pool p = {PTHREAD_MUTEX_INITIALIZER, jobs, n, 0};
+  const int nt = D->jobs < n ? D->jobs : n;
+  pthread_t th[16];
+  int started = 0;
+  for (int i = 1; i < nt && i < 16; i++)
+    if (pthread_create(&th[started], NULL, worker, &p) == 0) started++;
+  worker(&p); /* this thread works too */
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  D->sims += n;
+  if (D->o.verbose > 1)
+    fprintf(stderr, "diagnose: %d simulation%s in %.2f s\n", n, n == 1 ? "" : "s", wall_s() - t0);
+  for (int i = 0; i < n; i++)
+    if (jobs[i].rc) {
+      *e = jobs[i].err;
+      if (!e->set) bd_err_set(e, D->o.vehicle, 0, "simulation failed");
+      return -1;
+    }
+  return 0;
+}
+
+/* ---- the driver's trace: iterative learning control ------------------------------------------ */
+
+/* ILC update (Arimoto's P-type law with a phase lead; Bristow, Tharayil and Alleyne, IEEE
+ * Control Systems 26(3), 2006) on the knots: u_j += gain e(t_j + lead), e the measured minus
+ * the simulated speed. The trace stays a function of the measured samples (no finer
+ * detail for the law to amplify). Gain and lead chosen on the Camry following its own
+ * simulated speed over the UDDS: the speed error falls from 0.38 to 0.06 mph RMS in four
+ * updates and the fuel to within 0.2 % (doc/diagnose.md); the best trace is kept. */
+#define ILC_GAIN 0.8
+#define ILC_LEAD_S 0.5
+
+int dg_ilc_update(pr_diag *D, const dg_job *jobs, int n, int update, int *last_best,
+                  bd_err *e) {
+  *last_best = 1;
+  for (int q = 0; q < n; q++) {
+    const dg_job *j = &jobs[q];
+    dg_file *f = &D->f[j->file];
+    const int r = j->run;
+    const pr_trace *tr = &j->out.tr;
+    const long nu = f->nu[r];
+    const double *tk = f->tk[r], *vm = f->vm[r];
+    double *err = malloc(sizeof(double) * (size_t)nu);
+    if (!err) return bd_err_set(e, NULL, 0, "out of memory");
+    double ss = 0;
+    for (long i = 0; i < nu; i++) {
+      err[i] = vm[i] - pr_trace_at(tr, tr->v, tk[i]);
+      ss += err[i] * err[i];
+    }
+    const double rms = sqrt(ss / (double)nu);
+    if (rms < f->urms[r]) { /* this trace is the best so far */
+      f->urms[r] = rms;
+      memcpy(f->ubest[r], f->u[r], sizeof(double) * (size_t)nu);
+    } else {
+      *last_best = 0;
+    }
+    if (D->o.verbose)
+      fprintf(stderr, "diagnose: %s run %d: speed error %.3f mph RMS\n", f->name, r + 1,
+              rms / PR_M_PER_S_PER_MPH);
+    if (update) {
+      /* the knots' errors, linear in between, read lead later: with 1 Hz knots the mean of
+       * neighbours, a low-pass that keeps the law stable */
+      long k = 0;
+      for (long i = 0; i < nu; i++) {
+        const double u = f->u[r][i] + ILC_GAIN * knot_at(tk, err, nu, tk[i] + ILC_LEAD_S, &k);
+        /* at rest the driver holds the brake: the trace stays at the measured 0 */
+        f->u[r][i] = vm[i] < DG_REST_MPS ? vm[i] : u > 0 ? u : 0;
+      }
+    }
+    free(err);
+  }
+  return 0;
+}
+
+/* Use the best traces found. */
+int dg_ilc_finish(pr_diag *D, int validation, bd_err *e) {
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    if (f->validation != validation) continue;
+    for (int r = 0; r < f->m.nrun; r++) {
+      memcpy(f->u[r], f->ubest[r], sizeof(double) * (size_t)f->nu[r]);
+      f->urms[r] = INFINITY; /* a later model learns afresh from here */
+    }
+    if (dg_rewrite_cycles(D, k, e)) return -1;
+  }
+  return 0;
+}
+
+/* ---- the measurement chain ------------------------------------------------------------------ */
+
+/* Correlation of measured and simulated fuel over the analysis samples of file f for a chain
+ * (lag, win), with the runs' kept traces. */
+static double chain_corr(const pr_diag *D, const dg_file *f, const dg_job *jobs, int n,
+                         double lag, double win) {
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  long cnt = 0;
+  for (int q = 0; q < n; q++) {
+    const dg_job *j = &jobs[q];
+    if (&D->f[j->file] != f) continue;
+    const pr_meas_run *run = &f->m.run[j->run];
+    const pr_trace *tr = &j->out.tr;
+    long k = 0;
+    for (long a = 0; a < f->na; a++) {
+      const long i = f->ai[a];
+      if (i < run->i0 || i > run->i1) continue;
+      const double x = 1e3 * f->m.fuel[i];
+      const double y = meter(tr->t, tr->m_fuel, tr->n, f->m.t[i] - run->t0, lag, win, &k);
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      syy += y * y;
+      sxy += x * y;
+      cnt++;
+    }
+  }
+  if (cnt < 3) return 0;
+  const double cxy = sxy - sx * sy / cnt, cxx = sxx - sx * sx / cnt, cyy = syy - sy * sy / cnt;
+  return cxx > 0 && cyy > 0 ? cxy / sqrt(cxx * cyy) : 0;
+}
+
+/* Chain search ranges (assumption: fuel meters of chassis-dyno test cells read 0-2 s averages
+ * up to a few seconds late; the search covers -2..6 s so a misaligned file shows). */
+#define LAG_MIN -2.0
+#define LAG_MAX 6.0
+
+void dg_chain_estimate(pr_diag *D, dg_job *jobs, int n) {
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    int used = 0;
+    for (int q = 0; q < n; q++) used |= jobs[q].file == k;
+    if (!used) continue;
+    const double dt = f->m.dt_s > 0 ? f->m.dt_s : 1;
+    const double wins[] = {0, 0.5 * dt, dt, 2 * dt};
+    double best = -2, bl = 0, bw = dt;
+    for (int w = 0; w < 4; w++)
+      for (double lag = LAG_MIN; lag <= LAG_MAX + 1e-9; lag += 0.1) {
+        const double c = chain_corr(D, f, jobs, n, lag, wins[w]);
+        if (c > best + 1e-12) {
+          best = c;
+          bl = lag;
+          bw = wins[w];
+        }
+      }
+    /* refine the lag to 0.01 s */
+    double lo = bl - 0.1, hi = bl + 0.1;
+    for (double lag = lo; lag <= hi + 1e-9; lag += 0.01) {
+      const double c = chain_corr(D, f, jobs, n, lag, bw);
+      if (c > best + 1e-12) {
+        best = c;
+        bl = lag;
+      }
+    }
+    f->lag_s = bl;
+    f->win_s = bw;
+  }
+  for (int q = 0; q < n; q++) dg_resample(D, &jobs[q]);
+}
+
+/* ---- can the vehicle follow the trace? ------------------------------------------------------- */
+
+int dg_check_follow(const pr_diag *D, const dg_job *jobs, int n, bd_err *e) {
+  for (int q = 0; q < n; q++) {
+    const dg_job *j = &jobs[q];
+    const dg_file *f = &D->f[j->file];
+    const pr_trace *tr = &j->out.tr;
+    /* the driver's speed against the measured trace: outside 2 mph below the trace for more
+     * than 5 s in a row (assumption: well beyond the EPA tolerance's 2 s excursions) */
+    double since = NAN;
+    for (long s = 0; s < tr->n; s++) {
+      if (tr->t[s] < 0) continue;
+      const double d = tr->v_target[s] - tr->v[s];
+      if (d > 2.0 * PR_M_PER_S_PER_MPH) {
+        if (isnan(since)) since = tr->t[s];
+        if (tr->t[s] - since > 5.0) {
+          const pr_meas_run *run = &f->m.run[j->run];
+          long i = run->i0;
+          while (i < run->i1 && f->m.t[i] - run->t0 < since) i++;
+          return bd_err_set(e, f->m.path, f->m.line[i],
+                            "the vehicle cannot follow the measured speed from t = %.0f s "
+                            "(measured %.1f mph, simulated %.1f mph %.0f s later): check the "
+                            "speed column and its unit, and that the vehicle is the tested one",
+                            f->m.t[i], tr->v_target[s] / PR_M_PER_S_PER_MPH,
+                            tr->v[s] / PR_M_PER_S_PER_MPH, tr->t[s] - since);
+        }
+      } else {
+        since = NAN;
+      }
+    }
+  }
+  return 0;
+}
+
+/* ---- a model on the tests, with its driver traces learnt ------------------------------------- */
+
+int dg_simulate(pr_diag *D, int validation, const dg_inst *insts, int ninsts, int after,
+                int iters, int first, bd_err *e) {
+  size_t len = 0;
+  char *text = dg_text(D, insts, ninsts, &len, e);
+  if (!text) return -1;
+  int n = 0, rc = -1;
+  const int keep = first || iters > 0;
+  dg_job *jobs = dg_jobs_for(D, validation, text, len, NULL, 0, keep, 0, &n);
+  if (!jobs) {
+    bd_err_set(e, NULL, 0, "out of memory");
+    goto done;
+  }
+  if (dg_run(D, jobs, n, e)) goto done;
+  if (first && dg_check_follow(D, jobs, n, e)) goto done;
+  /* learn the driver trace that makes the model drive the measured speed */
+  for (int it = 0; it <= iters && iters > 0; it++) {
+    int last_best = 0;
+    if (dg_ilc_update(D, jobs, n, it < iters, &last_best, e)) goto done;
+    if (it == iters && last_best) break; /* the traces just run are the best */
+    for (int j = 0; j < n; j++) dg_job_free(&jobs[j]);
+    free(jobs);
+    jobs = NULL;
+    if (it == iters) {
+      if (dg_ilc_finish(D, validation, e)) goto done;
+    } else {
+      for (int k = 0; k < D->nf; k++)
+        if (D->f[k].validation == validation && dg_rewrite_cycles(D, k, e)) goto done;
+    }
+    if (!(jobs = dg_jobs_for(D, validation, text, len, NULL, 0, 1, 0, &n))) {
+      bd_err_set(e, NULL, 0, "out of memory");
+      goto done;
+    }
+    if (dg_run(D, jobs, n, e)) goto done;
+    if (it == iters) break;
+  }
+  if (iters > 0) /* the best traces are now the files' own (for later models) */
+    for (int k = 0; k < D->nf; k++)
+      if (D->f[k].validation == validation)
+        for (int r = 0; r < D->f[k].m.nrun; r++) D->f[k].urms[r] = INFINITY;
+  if (first) dg_chain_estimate(D, jobs, n);
+  else if (keep)
+    for (int j = 0; j < n; j++) dg_resample(D, &jobs[j]);
+  for (int j = 0; j < n; j++) {
+    if (jobs[j].rc) {
+      *e = jobs[j].err;
+      goto done;
+    }
+    dg_file *f = &D->f[jobs[j].file];
+    dg_scatter(D, &jobs[j], jobs[j].sim, after ? f->after : f->before);
+    if (jobs[j].weng) dg_scatter(D, &jobs[j], jobs[j].weng, after ? f->wa : f->wb);
+    if (jobs[j].gear) dg_scatter(D, &jobs[j], jobs[j].gear, after ? f->ga : f->gb);
+  }
+  rc = 0;
+done:
+  for (int j = 0; jobs && j < n; j++) dg_job_free(&jobs[j]);
+  free(jobs);
+  free(text);
+  return rc;
+}
+
+/* ---- saving the learnt traces and the after samples (to undo an effect) -------------------- */
+
+double *dg_state_save(const pr_diag *D) {
+  long n = 0;
+  for (int k = 0; k < D->nf; k++) {
+    const dg_file *f = &D->f[k];
+    if (f->validation) continue;
+    n += f->m.n * (1 + (f->wa != NULL) + (f->ga != NULL));
+    for (int r = 0; r < f->m.nrun; r++) n += f->nu[r];
+  }
+  double *b = malloc(sizeof(double) * (size_t)(n ? n : 1)), *p = b;
+  if (!b) return NULL;
+  for (int k = 0; k < D->nf; k++) {
+    const dg_file *f = &D->f[k];
+    if (f->validation) continue;
+    memcpy(p, f->after, sizeof(double) * (size_t)f->m.n);
+    p += f->m.n;
+    if (f->wa) memcpy(p, f->wa, sizeof(double) * (size_t)f->m.n), p += f->m.n;
+    if (f->ga) memcpy(p, f->ga, sizeof(double) * (size_t)f->m.n), p += f->m.n;
+    for (int r = 0; r < f->m.nrun; r++) {
+      memcpy(p, f->u[r], sizeof(double) * (size_t)f->nu[r]);
+      p += f->nu[r];
+    }
+  }
+  return b;
+}
+
+int dg_state_restore(pr_diag *D, const double *b, bd_err *e) {
+  const double *p = b;
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    if (f->validation) continue;
+    memcpy(f->after, p, sizeof(double) * (size_t)f->m.n);
+    p += f->m.n;
+    if (f->wa) memcpy(f->wa, p, sizeof(double) * (size_t)f->m.n), p += f->m.n;
+    if (f->ga) memcpy(f->ga, p, sizeof(double) * (size_t)f->m.n), p += f->m.n;
+    for (int r = 0; r < f->m.nrun; r++) {
+      memcpy(f->u[r], p, sizeof(double) * (size_t)f->nu[r]);
+      p += f->nu[r];
+    }
+    if (dg_rewrite_cycles(D, k, e)) return -1;
+  }
+  return 0;
+}
+
+int dg_traces_reset(pr_diag *D, int validation, bd_err *e) {
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    if (f->validation != validation) continue;
+    for (int r = 0; r < f->m.nrun; r++) {
+      memcpy(f->u[r], f->vm[r], sizeof(double) * (size_t)f->nu[r]);
+      f->urms[r] = INFINITY;
+    }
+    if (dg_rewrite_cycles(D, k, e)) return -1;
+  }
+  return 0;
+}
+
+void dg_after_is_before(pr_diag *D, int validation) {
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    if (f->validation != validation) continue;
+    const size_t n = sizeof(double) * (size_t)f->m.n;
+    memcpy(f->after, f->before, n);
+    if (f->wa) memcpy(f->wa, f->wb, n);
+    if (f->ga) memcpy(f->ga, f->gb, n);
+  }
+}
