@@ -53,6 +53,10 @@ typedef struct dg_file {
   double *tk[PR_MEAS_MAX_RUN]; /* its knots: the run's sample times from its start, s */
   double *ubest[PR_MEAS_MAX_RUN];
   double *vm[PR_MEAS_MAX_RUN]; /* the measured speed at the knots */
+  double *unom[PR_MEAS_MAX_RUN];/* the recognised cycle's nominal speed at the knots (the
+                                  measured speed outside it), NULL if none */
+  double *u0[PR_MEAS_MAX_RUN]; /* where learning starts: vm, or unom when the model's driver
+                                  on it drives the measured speed more closely */
   double urms[PR_MEAS_MAX_RUN];/* speed error of ubest, m/s RMS */
   long nu[PR_MEAS_MAX_RUN];
   long *ai;                    /* analysis samples (indices into m), in phases, time order */
@@ -130,6 +134,10 @@ dg_job *dg_jobs_for(pr_diag *D, int validation, const char *text, size_t len,
  * that the vehicle follows them and estimate the measurement chain. */
 int dg_simulate(pr_diag *D, int validation, const dg_inst *insts, int ninsts, int after,
                 int iters, int first, bd_err *e);
+/* Choose each run's learning start u0 (dg_file): the measured speed, or the recognised cycle's
+ * nominal trace when the model (diagram text) driving it reproduces the measured speed more
+ * closely. */
+int dg_choose_start(pr_diag *D, int validation, const char *text, size_t len, bd_err *e);
 /* Fuel on the measured grid of job j's run into dst (per sample of file, NAN outside runs). */
 void dg_scatter(const pr_diag *D, const dg_job *j, const double *src, double *dst);
 /* Estimate each selected file's measurement chain from kept jobs; then resample them. */

@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "pr_cycle.h"
 #include "pr_diag_int.h"
 #include "pr_edit.h"
 
@@ -40,29 +41,6 @@ static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
   return 0;
 }
 
-/* The driver trace of run r: a value at each measured sample (knot), linear in between; the
- * first one is the measured speed. A smooth interpolant (Steffen's monotone cubic) of the
- * measured speed on a finer grid was tried and made the replay worse: on the Camry following
- * its own simulated speed, +1.2 % fuel and 0.107 g/s RMSE against -0.3 % and 0.041 g/s. */
-static int init_trace(dg_file *f, int r, bd_err *e) {
-  const pr_meas_run *run = &f->m.run[r];
-  const long n = run->i1 - run->i0 + 1;
-  f->u[r] = malloc(sizeof(double) * (size_t)n);
-  f->ubest[r] = malloc(sizeof(double) * (size_t)n);
-  f->vm[r] = malloc(sizeof(double) * (size_t)n);
-  f->tk[r] = malloc(sizeof(double) * (size_t)n);
-  if (!f->u[r] || !f->ubest[r] || !f->vm[r] || !f->tk[r])
-    return bd_err_set(e, NULL, 0, "out of memory");
-  f->nu[r] = n;
-  for (long j = 0; j < n; j++) {
-    f->tk[r][j] = f->m.t[run->i0 + j] - run->t0;
-    f->vm[r][j] = f->u[r][j] = f->m.v[run->i0 + j];
-  }
-  memcpy(f->ubest[r], f->u[r], sizeof(double) * (size_t)n);
-  f->urms[r] = INFINITY;
-  return 0;
-}
-
 /* y(t) of knots (tk, y), n of them, linear, held at the ends; *k a search hint. */
 static double knot_at(const double *tk, const double *y, long n, double t, long *k) {
   if (t <= tk[0]) return y[0];
@@ -71,6 +49,50 @@ static double knot_at(const double *tk, const double *y, long n, double t, long 
   while (*k + 1 < n - 1 && tk[*k + 1] <= t) (*k)++;
   return y[*k] + (y[*k + 1] - y[*k]) * (t - tk[*k]) / (tk[*k + 1] - tk[*k]);
 }
+
+/* The driver trace of run r: a value at each measured sample (knot), linear in between; the
+ * first one is the measured speed. A smooth interpolant (Steffen's monotone cubic) of the
+ * measured speed on a finer grid was tried and made the replay worse: on the Camry following
+ * its own simulated speed, +1.2 % fuel and 0.107 g/s RMSE against -0.3 % and 0.041 g/s. */
+static int init_trace(const pr_diag_opts *o, dg_file *f, int r, bd_err *e) {
+  const pr_meas_run *run = &f->m.run[r];
+  const long n = run->i1 - run->i0 + 1;
+  const size_t sz = sizeof(double) * (size_t)n;
+  f->u[r] = malloc(sz);
+  f->ubest[r] = malloc(sz);
+  f->vm[r] = malloc(sz);
+  f->u0[r] = malloc(sz);
+  f->tk[r] = malloc(sz);
+  if (!f->u[r] || !f->ubest[r] || !f->vm[r] || !f->u0[r] || !f->tk[r])
+    return bd_err_set(e, NULL, 0, "out of memory");
+  f->nu[r] = n;
+  for (long j = 0; j < n; j++) {
+    f->tk[r][j] = f->m.t[run->i0 + j] - run->t0;
+    f->vm[r][j] = f->u[r][j] = f->m.v[run->i0 + j];
+  }
+  memcpy(f->ubest[r], f->u[r], sz);
+  memcpy(f->u0[r], f->u[r], sz);
+  f->urms[r] = INFINITY;
+  if (run->cycle_ref < 0 || !o->meas.ref_cycles) return 0;
+  /* the recognised cycle's nominal speed at the knots: a candidate start for the learning
+   * (dg_choose_start) */
+  pr_cycle c;
+  if (pr_cycle_read(o->meas.ref_cycles[run->cycle_ref], &c, e)) return -1;
+  if (!(f->unom[r] = malloc(sz))) {
+    pr_cycle_free(&c);
+    return bd_err_set(e, NULL, 0, "out of memory");
+  }
+  long h = 0;
+  for (long j = 0; j < n; j++) {
+    const double tc = f->m.t[run->i0 + j] - run->cycle_shift_s;
+    f->unom[r][j] = tc < -1e-9 || tc > pr_cycle_end_s(&c) + 1e-9
+                        ? f->vm[r][j]
+                        : knot_at(c.t_s, c.v_mps, c.n, tc, &h);
+  }
+  pr_cycle_free(&c);
+  return 0;
+}
+
 
 static int is_warm(const pr_diag_opts *o, const char *path) {
   for (int i = 0; i < o->nwarm; i++)
@@ -145,7 +167,7 @@ int dg_files_read(pr_diag *D, bd_err *e) {
     f->warm = is_warm(o, path);
     f->lag_s = f->win_s = 0;
     for (int r = 0; r < f->m.nrun; r++)
-      if (init_trace(f, r, e) || write_cycle(D, f, r, 0, e) || write_cycle(D, f, r, 1, e))
+      if (init_trace(o, f, r, e) || write_cycle(D, f, r, 0, e) || write_cycle(D, f, r, 1, e))
         return -1;
     if (analysis_samples(f, e)) return -1;
   }
@@ -180,6 +202,8 @@ void dg_files_free(pr_diag *D) {
       free(f->u[r]);
       free(f->ubest[r]);
       free(f->vm[r]);
+      free(f->u0[r]);
+      free(f->unom[r]);
       free(f->tk[r]);
     }
     free(f->ai);
@@ -661,14 +685,92 @@ int dg_check_follow(const pr_diag *D, const dg_job *jobs, int n, bd_err *e) {
 
 /* ---- a model on the tests, with its driver traces learnt ------------------------------------- */
 
+/* Speed error of a kept job's run against the measured speed at the knots, m/s RMS. */
+static double speed_rms(const pr_diag *D, const dg_job *j) {
+  const dg_file *f = &D->f[j->file];
+  const long nu = f->nu[j->run];
+  double ss = 0;
+  for (long i = 0; i < nu; i++) {
+    const double d = f->vm[j->run][i] - pr_trace_at(&j->out.tr, j->out.tr.v, f->tk[j->run][i]);
+    ss += d * d;
+  }
+  return sqrt(ss / (double)nu);
+}
+
+/* A test driven on a known cycle by a driver like the model's (a test made by a model, or a
+ * robot driver) is reproduced best by the model's own driver on the nominal cycle: its gear
+ * and lockup decisions then repeat, where a trace learnt from the achieved speed leaves the
+ * demand, and so the shifts, slightly different. A human driver's test is followed more
+ * closely from the measured speed itself. Both starts are run and the closer one is kept. */
+int dg_choose_start(pr_diag *D, int validation, const char *text, size_t len, bd_err *e) {
+  int any = 0;
+  for (int k = 0; k < D->nf; k++)
+    for (int r = 0; r < D->f[k].m.nrun; r++)
+      any |= D->f[k].validation == validation && D->f[k].unom[r] != NULL;
+  if (!any) return 0;
+  for (int k = 0; k < D->nf; k++) {
+    dg_file *f = &D->f[k];
+    if (f->validation != validation) continue;
+    for (int r = 0; r < f->m.nrun; r++)
+      if (f->unom[r]) memcpy(f->u[r], f->unom[r], sizeof(double) * (size_t)f->nu[r]);
+    if (dg_rewrite_cycles(D, k, e)) return -1;
+  }
+  int na = 0, nb = 0, rc = -1;
+  dg_job *a = dg_jobs_for(D, validation, text, len, NULL, 0, 1, 0, &na);
+  dg_job *b = dg_jobs_for(D, validation, text, len, NULL, 0, 1, 1, &nb);
+  dg_job *all = a && b ? calloc((size_t)(na + nb), sizeof *all) : NULL;
+  if (!all) {
+    bd_err_set(e, NULL, 0, "out of memory");
+    goto done;
+  }
+  memcpy(all, a, sizeof *a * (size_t)na);
+  memcpy(all + na, b, sizeof *b * (size_t)nb);
+  if (dg_run(D, all, na + nb, e)) goto done;
+  for (int q = 0; q < na; q++) {
+    if (all[q].rc || all[na + q].rc) { /* the caller's own run reports a failure */
+      continue;
+    }
+    dg_file *f = &D->f[all[q].file];
+    const int r = all[q].run;
+    if (!f->unom[r]) continue;
+    const double rn = speed_rms(D, &all[q]), rm = speed_rms(D, &all[na + q]);
+    const double *u0 = rn < rm ? f->unom[r] : f->vm[r];
+    memcpy(f->u0[r], u0, sizeof(double) * (size_t)f->nu[r]);
+    if (D->o.verbose)
+      fprintf(stderr,
+              "diagnose: %s run %d: the model on the nominal %s drives %.3f mph RMS off the "
+              "measured speed, on the measured speed %.3f: learning starts from the %s\n",
+              f->name, r + 1, f->m.run[r].cycle, rn / PR_M_PER_S_PER_MPH,
+              rm / PR_M_PER_S_PER_MPH, rn < rm ? "nominal cycle" : "measured speed");
+  }
+  rc = 0;
+done:
+  for (int q = 0; all && q < na + nb; q++) dg_job_free(&all[q]);
+  free(all);
+  free(a);
+  free(b);
+  if (!rc)
+    for (int k = 0; k < D->nf && !rc; k++) {
+      dg_file *f = &D->f[k];
+      if (f->validation != validation) continue;
+      for (int r = 0; r < f->m.nrun; r++)
+        memcpy(f->u[r], f->u0[r], sizeof(double) * (size_t)f->nu[r]);
+      rc = dg_rewrite_cycles(D, k, e);
+    }
+  return rc;
+}
+
+
 int dg_simulate(pr_diag *D, int validation, const dg_inst *insts, int ninsts, int after,
                 int iters, int first, bd_err *e) {
   size_t len = 0;
   char *text = dg_text(D, insts, ninsts, &len, e);
   if (!text) return -1;
   int n = 0, rc = -1;
+  dg_job *jobs = NULL;
+  if (first && iters > 0 && dg_choose_start(D, validation, text, len, e)) goto done;
   const int keep = first || iters > 0;
-  dg_job *jobs = dg_jobs_for(D, validation, text, len, NULL, 0, keep, 0, &n);
+  jobs = dg_jobs_for(D, validation, text, len, NULL, 0, keep, 0, &n);
   if (!jobs) {
     bd_err_set(e, NULL, 0, "out of memory");
     goto done;
@@ -771,7 +873,7 @@ int dg_traces_reset(pr_diag *D, int validation, bd_err *e) {
     dg_file *f = &D->f[k];
     if (f->validation != validation) continue;
     for (int r = 0; r < f->m.nrun; r++) {
-      memcpy(f->u[r], f->vm[r], sizeof(double) * (size_t)f->nu[r]);
+      memcpy(f->u[r], f->u0[r], sizeof(double) * (size_t)f->nu[r]);
       f->urms[r] = INFINITY;
     }
     if (dg_rewrite_cycles(D, k, e)) return -1;

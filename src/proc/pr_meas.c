@@ -298,6 +298,7 @@ static int add_run(pr_meas *m, long i0, long i1, double soak_min, bd_err *e) {
   r->t1 = m->t[i1];
   r->soak_s = m->nrun ? r->t0 - m->run[m->nrun - 1].t1 : -1;
   r->cycle_shift_s = r->t0;
+  r->cycle_ref = -1;
   m->nrun++;
   return 0;
 }
@@ -352,6 +353,7 @@ static int recognise(pr_meas *m, const char *const *refs, bd_err *e) {
       cycle_name(refs[best], run->cycle, sizeof run->cycle);
       run->cycle_rms_mps = brms;
       run->cycle_shift_s = bshift;
+      run->cycle_ref = best;
     }
   }
   for (int j = 0; j < nc; j++) pr_cycle_free(&cyc[j]);

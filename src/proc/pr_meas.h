@@ -46,6 +46,7 @@ typedef struct pr_meas_run {
   char cycle[16];       /* recognised reference cycle ("udds", "hwfet", "us06") or "" */
   double cycle_rms_mps; /* RMS speed difference to that cycle, m/s (0 if none) */
   double cycle_shift_s; /* file time of the cycle's t = 0 (t0 unless the run starts early) */
+  int cycle_ref;        /* index of that cycle in pr_meas_opts.ref_cycles, -1 if none */
 } pr_meas_run;
 
 /* A phase: a reported interval inside one run (a bag). */
