@@ -57,6 +57,8 @@ typedef struct dg_file {
                                   measured speed outside it), NULL if none */
   double *u0[PR_MEAS_MAX_RUN]; /* where learning starts: vm, or unom when the model's driver
                                   on it drives the measured speed more closely */
+  int nominal[PR_MEAS_MAX_RUN];/* 1: u0 is unom; the run's load probes then run on the learnt
+                                  trace, not the measured speed (dg_job.plain) */
   double urms[PR_MEAS_MAX_RUN];/* speed error of ubest, m/s RMS */
   long nu[PR_MEAS_MAX_RUN];
   long *ai;                    /* analysis samples (indices into m), in phases, time order */
@@ -79,7 +81,8 @@ typedef struct dg_job {
   int nwatch;                  /* probe outputs watched */
   char watch[PR_MAX_WATCH][64];
   int keep;                    /* keep the raw run (for the chain estimate, pictures) */
-  int plain;                   /* follow the measured speed itself, not the learnt trace */
+  int plain;                   /* follow the measured speed itself, not the learnt trace (runs
+                                  learnt from a nominal cycle always follow their trace) */
   /* results */
   double *sim;                 /* fuel on the run's samples i0..i1, g/s */
   double *probe[PR_MAX_WATCH]; /* fuel x probe output on the same grid, g/s */

@@ -446,7 +446,8 @@ static void job_exec(dg_job *j) {
   set[ns++] = soak;
   pr_vehicle v = {D->o.vehicle, D->o.registry, set, ns, NULL, j->text, j->len};
   const double stop = run->t1 - run->t0;
-  pr_model *pm = pr_model_load(&v, j->plain ? f->plain[j->run] : f->cycle[j->run], stop,
+  const int plain = j->plain && !f->nominal[j->run];
+  pr_model *pm = pr_model_load(&v, plain ? f->plain[j->run] : f->cycle[j->run], stop,
                                &j->err);
   if (!pm) {
     j->rc = -1;
@@ -734,7 +735,8 @@ int dg_choose_start(pr_diag *D, int validation, const char *text, size_t len, bd
     const int r = all[q].run;
     if (!f->unom[r]) continue;
     const double rn = speed_rms(D, &all[q]), rm = speed_rms(D, &all[na + q]);
-    const double *u0 = rn < rm ? f->unom[r] : f->vm[r];
+    f->nominal[r] = rn < rm;
+    const double *u0 = f->nominal[r] ? f->unom[r] : f->vm[r];
     memcpy(f->u0[r], u0, sizeof(double) * (size_t)f->nu[r]);
     if (D->o.verbose)
       fprintf(stderr,
