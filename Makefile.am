@@ -268,6 +268,7 @@ error_tests = \
 	tests/errors/effect_filter_below_step.xml \
 	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
+	tests/errors/expr_power_too_deep.xml \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
 	tests/errors/inport_default_unparsable.xml \
@@ -289,6 +290,7 @@ error_tests = \
 	tests/errors/unknown_element.xml \
 	tests/errors/unknown_param.xml \
 	tests/errors/unknown_port.xml \
+	tests/errors/unit_too_deep.xml \
 	tests/errors/unparsable_expression.xml \
 	tests/errors/width_mismatch.xml \
 	tests/errors/wrong_unit_dimension.xml
@@ -305,6 +307,7 @@ script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
+script_tests += tests/scripts/test_limits.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)

@@ -41,6 +41,17 @@ static char *pool_printf(strpool *p, const char *fmt, ...) {
   return pool_add(p, s);
 }
 
+/* The error for a unit text that bd_unit_parse refused with rc (BD_UNIT_TOO_DEEP or -1): the
+ * text is quoted only when it is short, so hostile text does not flood the message. */
+static int unit_error(bd_err *e, const char *file, int line, const char *what, const char *unit,
+                      int rc) {
+  if (rc == BD_UNIT_TOO_DEEP)
+    return bd_err_set(e, file, line, "%s: unit nested too deeply (more than %d parentheses)",
+                      what, BD_UNIT_MAX_DEPTH);
+  if (strlen(unit) > 64) return bd_err_set(e, file, line, "%s: unknown unit '%.60s...'", what, unit);
+  return bd_err_set(e, file, line, "%s: unknown unit '%s'", what, unit);
+}
+
 /* ---- parameter scopes --------------------------------------------------------------------- */
 
 typedef struct scope scope;
@@ -124,11 +135,17 @@ static sentry *scope_find(scope *s, const char *name) {
   return NULL;
 }
 
-static int entry_eval(sentry *en, bd_err *e);
+/* Longest chain of parameters defined through other parameters (p0 = p1, p1 = p2, ...):
+ * evaluation recurses once per link, so the chain is bounded rather than the stack. */
+#define BD_PARAM_MAX_DEPTH 256
+
+static int entry_eval_d(sentry *en, int depth, bd_err *e);
+static int entry_eval(sentry *en, bd_err *e) { return entry_eval_d(en, 0, e); }
 
 typedef struct rctx {
   scope *s;
   bd_err *e;
+  int depth; /* parameters being evaluated around this expression */
 } rctx;
 
 static int resolve_name(void *ctx, const char *name, bd_vec *out, char *msg, size_t n) {
@@ -138,7 +155,7 @@ static int resolve_name(void *ctx, const char *name, bd_vec *out, char *msg, siz
     snprintf(msg, n, "unknown parameter '%s'", name);
     return -1;
   }
-  if (entry_eval(en, r->e)) {
+  if (entry_eval_d(en, r->depth + 1, r->e)) {
     snprintf(msg, n, "parameter '%s' cannot be evaluated", name);
     return -1;
   }
@@ -149,11 +166,11 @@ static int resolve_name(void *ctx, const char *name, bd_vec *out, char *msg, siz
   return 0;
 }
 
-/* Evaluate numeric text in scope s, then apply unit (if any). */
-static int eval_numeric(scope *s, const char *text, const char *unit, const char *file, int line,
-                        const char *what, bd_vec *out, bd_err *e) {
+/* Evaluate numeric text in scope s, then apply unit (if any); depth as entry_eval_d's. */
+static int eval_numeric_d(scope *s, const char *text, const char *unit, const char *file,
+                          int line, const char *what, bd_vec *out, int depth, bd_err *e) {
   char msg[1024];
-  rctx r = {s, e};
+  rctx r = {s, e, depth};
   if (bd_expr_eval(text, resolve_name, &r, out, msg, sizeof msg)) {
     if (!e->set) bd_err_set(e, file, line, "%s: unparsable expression: %s", what, msg);
     return -1;
@@ -161,23 +178,36 @@ static int eval_numeric(scope *s, const char *text, const char *unit, const char
   for (int i = 0; i < out->n; i++)
     if (isnan(out->v[i])) {
       bd_vec_free(out);
-      return bd_err_set(e, file, line, "%s: value '%s' is not a number (NaN)", what, text);
+      return bd_err_set(e, file, line, "%s: value '%.60s%s' is not a number (NaN)", what, text,
+                        strlen(text) > 60 ? "..." : "");
     }
   if (unit) {
     bd_unit u;
-    if (bd_unit_parse(unit, &u)) {
+    int urc = bd_unit_parse(unit, &u);
+    if (urc) {
       bd_vec_free(out);
-      return bd_err_set(e, file, line, "%s: unknown unit '%s'", what, unit);
+      return unit_error(e, file, line, what, unit, urc);
     }
     for (int i = 0; i < out->n; i++) out->v[i] = bd_unit_to_si(&u, out->v[i]);
   }
   return 0;
 }
 
-static int entry_eval(sentry *en, bd_err *e) {
+static int eval_numeric(scope *s, const char *text, const char *unit, const char *file, int line,
+                        const char *what, bd_vec *out, bd_err *e) {
+  return eval_numeric_d(s, text, unit, file, line, what, out, 0, e);
+}
+
+/* Evaluate en (once); depth counts the parameters whose evaluation led here. */
+static int entry_eval_d(sentry *en, int depth, bd_err *e) {
   if (en->state == 2) return 0;
   if (en->state == 1)
     return bd_err_set(e, en->file, en->line, "parameter '%s' depends on itself", en->name);
+  if (depth > BD_PARAM_MAX_DEPTH)
+    return bd_err_set(e, en->file, en->line,
+                      "parameter '%s': parameters nested too deeply (a chain of more than %d "
+                      "parameters defined through each other)",
+                      en->name, BD_PARAM_MAX_DEPTH);
   en->state = 1;
   char what[160];
   snprintf(what, sizeof what, "parameter '%s'", en->name);
@@ -189,23 +219,26 @@ static int entry_eval(sentry *en, bd_err *e) {
       return bd_err_set(e, en->file, en->line, "%s: ref to unknown parameter '%s'", what,
                         en->ref);
     }
-    rc = entry_eval(t, e);
+    rc = entry_eval_d(t, depth + 1, e);
     if (rc == 0) rc = bd_vec_copy(&en->num, &t->num);
     if (rc == 0 && t->has_unit) {
       en->has_unit = 1;
       en->u = t->u;
     }
   } else {
-    rc = eval_numeric(en->eval, en->value, en->unit, en->file, en->line, what, &en->num, e);
+    rc = eval_numeric_d(en->eval, en->value, en->unit, en->file, en->line, what, &en->num, depth,
+                        e);
     if (rc == 0 && en->unit && bd_unit_parse(en->unit, &en->u) == 0) en->has_unit = 1;
   }
   en->state = rc ? 0 : 2;
   return rc;
 }
 
-/* The literal text behind an entry (following refs) and the file it was written in. */
+/* The literal text behind an entry (following refs, iteratively) and the file it was written
+ * in. A second pointer moving at half speed detects a cycle of refs. */
 static int entry_text(sentry *en, const char **text, const char **file, int *line, bd_err *e) {
-  for (int guard = 0; guard < 256; guard++) {
+  sentry *slow = en;
+  for (int k = 0; k <= BD_PARAM_MAX_DEPTH; k++) {
     if (!en->ref) {
       *text = en->value;
       *file = en->file;
@@ -217,8 +250,13 @@ static int entry_text(sentry *en, const char **text, const char **file, int *lin
       return bd_err_set(e, en->file, en->line, "parameter '%s': ref to unknown parameter '%s'",
                         en->name, en->ref);
     en = t;
+    if (k % 2) slow = scope_find(slow->eval, slow->ref);
+    if (slow == en)
+      return bd_err_set(e, en->file, en->line, "parameter '%s' depends on itself", en->name);
   }
-  return bd_err_set(e, en->file, en->line, "parameter '%s' depends on itself", en->name);
+  return bd_err_set(e, en->file, en->line,
+                    "parameter '%s': parameters nested too deeply (a chain of more than %d refs)",
+                    en->name, BD_PARAM_MAX_DEPTH);
 }
 
 static scope *scope_new(builder *B, scope *parent, const char *what) {
@@ -276,7 +314,8 @@ static int check_unit_dim(const bd_param_desc *d, const char *unit, const char *
                           const char *what, bd_err *e) {
   if (!unit || !d->unit || !strcmp(d->unit, "*")) return 0;
   bd_unit given, want;
-  if (bd_unit_parse(unit, &given)) return bd_err_set(e, file, line, "%s: unknown unit '%s'", what, unit);
+  int urc = bd_unit_parse(unit, &given);
+  if (urc) return unit_error(e, file, line, what, unit, urc);
   if (bd_unit_parse(d->unit, &want)) return 0; /* descriptor bug; caught by the registry test */
   if (!bd_unit_same_dim(&given, &want))
     return bd_err_set(e, file, line, "%s: unit '%s' does not fit (expects %s)", what, unit,
@@ -1151,8 +1190,9 @@ int bd_build(bd_model *m, bd_err *e) {
       const char *un = B.logs[i].unit;
       if (!un) un = m->blocks[r.a].out[r.b].unit;
       if (un) {
-        if (bd_unit_parse(un, &L->unit)) {
-          bd_err_set(e, B.logs[i].file, B.logs[i].line, "<log>: unknown unit '%s'", un);
+        int urc = bd_unit_parse(un, &L->unit);
+        if (urc) {
+          unit_error(e, B.logs[i].file, B.logs[i].line, "<log>", un, urc);
           goto done;
         }
         L->unit_name = strdup(un);

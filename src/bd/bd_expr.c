@@ -371,7 +371,9 @@ static int parse_primary(eparse *s, bd_vec *out) {
       memcpy(ubuf, s->p + 1, ul);
       ubuf[ul] = '\0';
       bd_unit u;
-      if (bd_unit_parse(ubuf, &u)) return fail(s, "unknown unit '%s'", ubuf);
+      int urc = bd_unit_parse(ubuf, &u);
+      if (urc == BD_UNIT_TOO_DEEP) return fail(s, "unit nested too deeply");
+      if (urc) return fail(s, "unknown unit '%s'", ubuf);
       x = bd_unit_to_si(&u, x);
       s->p = close + 1;
     }
@@ -428,7 +430,14 @@ static int parse_power(eparse *s, bd_vec *out) {
   if (*s->p == '^') {
     s->p++;
     bd_vec b;
-    if (parse_unary(s, &b)) {
+    /* right-associative: a chain "1^1^1..." recurses once per '^' */
+    if (++s->depth > EXPR_MAX_DEPTH) {
+      bd_vec_free(out);
+      return fail(s, "expression nested too deeply");
+    }
+    int brc = parse_unary(s, &b);
+    s->depth--;
+    if (brc) {
       bd_vec_free(out);
       return -1;
     }

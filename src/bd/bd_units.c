@@ -87,7 +87,8 @@ typedef struct uparse {
   const char *p;
   int affine; /* an affine unit was seen */
   int nterms; /* number of factors */
-  int err;
+  int depth;  /* open parentheses ('(' and 'sqrt(') around the current factor */
+  int deep;   /* set when depth passed BD_UNIT_MAX_DEPTH */
 } uparse;
 
 static void skip_ws(uparse *s) {
@@ -125,22 +126,30 @@ static const unit_def *find_unit(const char *name, size_t len) {
 
 static int parse_unit(uparse *s, bd_unit *u);
 
+/* '(' unit ')' after the opening parenthesis; the depth bounds the recursion */
+static int parse_group(uparse *s, bd_unit *u) {
+  if (++s->depth > BD_UNIT_MAX_DEPTH) {
+    s->deep = 1;
+    return -1;
+  }
+  int rc = parse_unit(s, u);
+  s->depth--;
+  if (rc) return -1;
+  skip_ws(s);
+  if (*s->p != ')') return -1;
+  s->p++;
+  return 0;
+}
+
 static int parse_factor(uparse *s, bd_unit *u) {
   skip_ws(s);
   if (*s->p == '(') {
     s->p++;
-    if (parse_unit(s, u)) return -1;
-    skip_ws(s);
-    if (*s->p != ')') return -1;
-    s->p++;
-    return 0;
+    return parse_group(s, u);
   }
   if (strncmp(s->p, "sqrt(", 5) == 0) {
     s->p += 5;
-    if (parse_unit(s, u)) return -1;
-    skip_ws(s);
-    if (*s->p != ')') return -1;
-    s->p++;
+    if (parse_group(s, u)) return -1;
     u_pow(u, 0.5);
     return 0;
   }
@@ -218,11 +227,11 @@ static int parse_unit(uparse *s, bd_unit *u) {
 int bd_unit_parse(const char *text, bd_unit *u) {
   u_one(u);
   if (!text) return 0;
-  uparse s = {text, 0, 0, 0};
+  uparse s = {text, 0, 0, 0, 0};
   skip_ws(&s);
   if (*s.p == '\0') return 0;
   bd_unit r;
-  if (parse_unit(&s, &r)) return -1;
+  if (parse_unit(&s, &r)) return s.deep ? BD_UNIT_TOO_DEEP : -1;
   skip_ws(&s);
   if (*s.p != '\0') return -1;
   if (s.affine && s.nterms != 1) return -1; /* "degC/s" has no meaning as an affine unit */

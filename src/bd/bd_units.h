@@ -12,8 +12,14 @@ typedef struct bd_unit {
   signed char dim[BD_NDIM];     /* exponents of the base dimensions */
 } bd_unit;
 
+/* Deepest nesting of parentheses in a unit expression ("((m))" is 2): the parser recurses
+ * once per level, so hostile text cannot exhaust the stack. */
+#define BD_UNIT_MAX_DEPTH 32
+#define BD_UNIT_TOO_DEEP (-2) /* bd_unit_parse: parentheses nested deeper than the limit */
+
 /* Parse a unit expression such as "lbf/mph^2", "kg*m^2", "rpm/sqrt(N*m)", "g/kWh", "%".
- * "", "-" and "1" are dimensionless. Returns 0, or -1 if the text is not a unit. */
+ * "", "-" and "1" are dimensionless. Returns 0, -1 if the text is not a unit, or
+ * BD_UNIT_TOO_DEEP when its parentheses nest deeper than BD_UNIT_MAX_DEPTH. */
 int bd_unit_parse(const char *text, bd_unit *u);
 
 /* Nonzero when a and b have the same dimensions. */

@@ -97,5 +97,18 @@ int main(void) {
   deep[300] = '1';
   deep[301] = '\0';
   CHECK_HAS(err(deep), "nested too deeply");
+  /* so is a right-associative chain of '^' (150,000 of them overflowed the stack) */
+  size_t npow = 150000;
+  char *chain = malloc(2 * npow + 2);
+  if (chain) {
+    for (size_t i = 0; i < npow; i++) memcpy(chain + 2 * i, "1^", 2);
+    memcpy(chain + 2 * npow, "1", 2);
+    CHECK_HAS(err(chain), "nested too deeply");
+    chain[2 * 60 + 1] = '\0'; /* a short chain still evaluates: 1^1^...^1 */
+    CHECK_NEAR(ev(chain), 1, 0);
+    free(chain);
+  }
+  CHECK_HAS(err("1[((((((((((((((((((((((((((((((((((m))))))))))))))))))))))))))))))))))]"),
+            "unit nested too deeply");
   return tl_done("test_expr");
 }

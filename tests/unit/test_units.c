@@ -42,6 +42,23 @@ int main(void) {
   CHECK(bd_unit_parse("kg/", &a) == -1);
   CHECK(bd_unit_parse("degC/s", &a) == -1); /* affine units only stand alone */
   CHECK(bd_unit_parse("m^", &a) == -1);
+  /* nesting is bounded (300,000 parentheses overflowed the stack) */
+  CHECK(bd_unit_parse("((((m))))", &a) == 0 && a.dim[BD_DIM_L] == 1);
+  {
+    size_t depth = 300000;
+    char *deep = malloc(2 * depth + 2);
+    if (deep) {
+      memset(deep, '(', depth);
+      deep[depth] = 'm';
+      memset(deep + depth + 1, ')', depth);
+      deep[2 * depth + 1] = '\0';
+      CHECK(bd_unit_parse(deep, &a) == BD_UNIT_TOO_DEEP);
+      CHECK(bd_unit_parse(deep + depth - BD_UNIT_MAX_DEPTH, &a) == -1); /* unbalanced */
+      deep[depth + 1 + BD_UNIT_MAX_DEPTH] = '\0';
+      CHECK(bd_unit_parse(deep + depth - BD_UNIT_MAX_DEPTH, &a) == 0); /* at the limit */
+      free(deep);
+    }
+  }
 
   char nm[64];
   bd_unit_parse("N*m", &a);
