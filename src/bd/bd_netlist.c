@@ -1,6 +1,7 @@
 /* bd_netlist.c: safe XML loading (libxml2) of diagram files into the netlist structures. */
 #include "bd_netlist.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -57,24 +58,35 @@ static xmlParserInputPtr no_external(const char *url, const char *id, xmlParserC
   return NULL;
 }
 
-/* The first "<!DOCTYPE" outside comments and CDATA sections, or NULL. */
-static const char *find_doctype(const char *p) {
-  while ((p = strchr(p, '<')) != NULL) {
-    if (!strncmp(p, "<!--", 4)) {
-      const char *end = strstr(p + 4, "-->");
-      if (!end) return NULL; /* unterminated: the parser reports it */
-      p = end + 3;
-    } else if (!strncmp(p, "<![CDATA[", 9)) {
-      const char *end = strstr(p + 9, "]]>");
-      if (!end) return NULL;
-      p = end + 3;
-    } else if (!strncmp(p, "<!DOCTYPE", 9)) {
-      return p;
-    } else {
-      p++;
-    }
-  }
-  return NULL;
+/* SAX hook for <!DOCTYPE ...>: refuse any DTD (internal subset or external), stopping the
+ * parser before it reads a single declaration, so no entity is ever declared or expanded.
+ * The parser reports the DOCTYPE here whatever hides it from a text scan (comments in
+ * processing instructions, UTF-7, EBCDIC, ...). */
+static void refuse_dtd(void *ctx, const xmlChar *name, const xmlChar *ext_id,
+                       const xmlChar *sys_id) {
+  (void)name;
+  (void)ext_id;
+  (void)sys_id;
+  xmlParserCtxtPtr ctxt = ctx;
+  xml_capture *c = ctxt->_private;
+  int line = ctxt->input ? ctxt->input->line : 0;
+  bd_err_set(c->e, c->file, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
+  xmlStopParser(ctxt);
+}
+
+/* Entity declarations cannot get here without a DTD; refuse them anyway. */
+static void refuse_entity(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
+                          const xmlChar *system_id, xmlChar *content) {
+  (void)type;
+  (void)public_id;
+  (void)system_id;
+  (void)content;
+  xmlParserCtxtPtr ctxt = ctx;
+  xml_capture *c = ctxt->_private;
+  bd_err_set(c->e, c->file, ctxt->input ? ctxt->input->line : 0,
+             "entity declarations (<!ENTITY %s>) are not allowed in diagram files",
+             (const char *)name);
+  xmlStopParser(ctxt);
 }
 
 /* Parse text (n bytes) under the loader's policy with the libxml2 options opts; path names
@@ -85,26 +97,35 @@ static xmlDocPtr parse_xml(const char *buf, size_t n, const char *path, int opts
     return NULL;
   }
   if (memchr(buf, '\0', n)) {
-    bd_err_set(e, path, 0, "diagram text holds a NUL byte");
+    bd_err_set(e, path, 0, "diagram text holds a NUL byte (save diagrams as UTF-8, not UTF-16 "
+               "or UTF-32)");
     return NULL;
   }
   /* No DTD at all: this rules out entity declarations (and so entity-expansion attacks) and
-   * external subsets before libxml2 sees the text. */
-  const char *dt = find_doctype(buf);
-  if (dt) {
-    int line = 1;
-    for (const char *p = buf; p < dt; p++) line += *p == '\n';
-    bd_err_set(e, path, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
+   * external subsets. The parser's own DOCTYPE event refuses it (refuse_dtd), so what it
+   * finds is what is refused, however the text is encoded; entities are never substituted
+   * (no XML_PARSE_NOENT) and nothing external is loaded (no_external, XML_PARSE_NONET). */
+  assert(!(opts & (XML_PARSE_NOENT | XML_PARSE_DTDLOAD | XML_PARSE_DTDATTR | XML_PARSE_DTDVALID)));
+  xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+  if (!ctxt) {
+    bd_err_set(e, path, 0, "out of memory");
     return NULL;
   }
   xml_capture cap = {e, path};
+  ctxt->_private = &cap;
+  ctxt->sax->internalSubset = refuse_dtd;
+  ctxt->sax->externalSubset = refuse_dtd;
+  ctxt->sax->entityDecl = refuse_entity;
   xmlSetGenericErrorFunc(NULL, silent_generic);
   xmlSetStructuredErrorFunc(&cap, capture_error);
   xmlExternalEntityLoader old = xmlGetExternalEntityLoader();
   xmlSetExternalEntityLoader(no_external);
-  xmlDocPtr doc = xmlReadMemory(buf, (int)n, path, NULL, opts);
+  xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, opts);
   xmlSetExternalEntityLoader(old);
   xmlSetStructuredErrorFunc(NULL, NULL);
+  xmlFreeParserCtxt(ctxt);
+  if (doc && !e->set && (doc->intSubset || doc->extSubset)) /* cannot happen: refuse_dtd */
+    bd_err_set(e, path, 0, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
   if (!doc) {
     if (!e->set) bd_err_set(e, path, 0, "malformed XML");
     return NULL;

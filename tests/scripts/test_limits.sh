@@ -86,5 +86,49 @@ awk 'BEGIN { n = 300; print "<!-- expect: :" 3 + 257 ": parameters nested too de
   print "</diagram>" }' >"$tmp/chain_text.xml"
 error_case "$tmp/chain_text.xml"
 
+# ---- DTDs are refused from the parse, however the text hides them ------------------------
+# refused: exit 2, one line naming FILE:LINE and DTDs, within a few seconds (timeout: a billion
+# laughs that got through would keep libxml2 busy for minutes)
+dtd_refused() { # FILE LINE WHAT
+  timeout 10 "$ALPHASIM" check "$1" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+     grep -q "^$1:$2: DTDs (<!DOCTYPE>) are not allowed" "$tmp/err"; then
+    ok "$3: $(cat "$tmp/err")"
+  else
+    fail "$3: status $rc: $(head -c 300 "$tmp/err")"
+  fi
+}
+# a billion laughs (10 entities of 10 references each) behind a processing instruction
+# holding "<!--", which the old text scan took for the start of a comment
+{ echo '<?xml version="1.0"?>'
+  echo '<?note <!-- ?>'
+  echo '<!DOCTYPE diagram ['
+  echo '  <!ENTITY a0 "ha">'
+  i=1; while [ $i -le 10 ]; do
+    p=$((i - 1)); printf '  <!ENTITY a%d "' $i
+    k=0; while [ $k -lt 10 ]; do printf '&a%d;' $p; k=$((k + 1)); done; echo '">'
+    i=$((i + 1))
+  done
+  echo ']>'
+  echo '<diagram name="x" format="1"><block name="c" type="log"><param name="as" value="&a10;"/></block>'
+  echo '<block name="k" type="constant"><param name="value" value="1"/></block><wire from="k" to="c"/></diagram>'
+  echo '<!-- -->'; } >"$tmp/laughs.xml"
+dtd_refused "$tmp/laughs.xml" 3 "billion laughs behind a processing instruction"
+# the same DOCTYPE in UTF-7, where "<" is written "+ADw-"
+printf '<?xml version="1.0" encoding="UTF-7"?>\n+ADw-!DOCTYPE diagram +AFs- +ADw-!ENTITY v "3"+AD4- +AF0-+AD4-\n<diagram name="x" format="1"><block name="c" type="constant"><param name="value" value="&v;"/></block></diagram>\n' >"$tmp/utf7.xml"
+dtd_refused "$tmp/utf7.xml" 2 "DOCTYPE in UTF-7"
+# an external subset alone
+printf '<?xml version="1.0"?>\n<!DOCTYPE diagram SYSTEM "file:///etc/passwd">\n<diagram format="1"/>\n' >"$tmp/ext.xml"
+dtd_refused "$tmp/ext.xml" 2 "external DTD"
+# UTF-16 text is refused before parsing (diagrams are UTF-8)
+if command -v iconv >/dev/null 2>&1; then
+  printf '<?xml version="1.0" encoding="UTF-16"?>\n<!DOCTYPE d [<!ENTITY v "3">]>\n<diagram format="1"/>\n' |
+    iconv -f UTF-8 -t UTF-16 >"$tmp/utf16.xml"
+  "$ALPHASIM" check "$tmp/utf16.xml" >/dev/null 2>"$tmp/err"
+  [ $? -eq 2 ] && grep -q "UTF-8" "$tmp/err" && ok "UTF-16 refused: $(cat "$tmp/err")" \
+    || fail "UTF-16: $(cat "$tmp/err")"
+fi
+
 [ $fails -eq 0 ] || { echo "$fails failure(s)"; exit 1; }
 echo "all limits hold"

@@ -2,6 +2,7 @@
  * relative paths, fan-out wires, log naming, CLI overrides; and their error messages. */
 #include <sys/stat.h>
 
+#include "bd_netlist.h"
 #include "testlib.h"
 #include "testsim.h"
 
@@ -277,6 +278,26 @@ int main(void) {
     CHECK(bd_model_load(path, &o, &e2) == NULL);
     CHECK_HAS(e2.msg, "mem.xml:2:");
     CHECK_HAS(e2.msg, "nosuch");
+    /* text in memory has the file size limit (calloc'd pages are not touched) */
+    size_t big_n = (size_t)BD_XML_MAX_BYTES + 1;
+    char *big = calloc(big_n, 1);
+    if (big) {
+      o.text = big;
+      o.text_len = big_n;
+      bd_err e3 = {0};
+      CHECK(bd_model_load(path, &o, &e3) == NULL);
+      CHECK_HAS(e3.msg, "too large");
+      free(big);
+    }
+    /* and refuses a DOCTYPE however it is hidden, here behind a processing instruction */
+    const char *dtd = "<?pi <!-- ?><!DOCTYPE d [<!ENTITY v '3'>]>\n<diagram format='1'>"
+                      "<block name='c' type='constant'><param name='value' value='&v;'/>"
+                      "</block></diagram><!-- -->\n";
+    o.text = dtd;
+    o.text_len = strlen(dtd);
+    bd_err e4 = {0};
+    CHECK(bd_model_load(path, &o, &e4) == NULL);
+    CHECK_HAS(e4.msg, "mem.xml:1: DTDs (<!DOCTYPE>) are not allowed");
   }
 
   char cmd[300];
