@@ -264,6 +264,7 @@ error_tests = \
 	tests/errors/breakpoints_not_increasing.xml \
 	tests/errors/csv_time_not_increasing.xml \
 	tests/errors/dtd_entity.xml \
+	tests/errors/dtd_hidden_in_pi.xml \
 	tests/errors/effect_energy_without_input.xml \
 	tests/errors/effect_filter_below_step.xml \
 	tests/errors/effect_scale_not_positive.xml \
