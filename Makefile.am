@@ -21,6 +21,8 @@ libalphasim_a_SOURCES = \
 	src/bd/bd_units.h \
 	src/bd/bd_expr.c \
 	src/bd/bd_expr.h \
+	src/bd/bd_hash.c \
+	src/bd/bd_hash.h \
 	src/bd/bd_csv.c \
 	src/bd/bd_csv.h \
 	src/bd/bd_compare.c \
@@ -193,6 +195,7 @@ AM_TESTS_ENVIRONMENT = ALPHASIM=$(abs_builddir)/alphasim; top_srcdir=$(abs_top_s
 unit_tests =
 unit_tests += tests/unit/test_units
 unit_tests += tests/unit/test_expr
+unit_tests += tests/unit/test_hash
 unit_tests += tests/unit/test_csv
 unit_tests += tests/unit/test_solver
 unit_tests += tests/unit/test_netlist
@@ -224,6 +227,7 @@ unit_tests += tests/unit/test_ports
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
+tests_unit_test_hash_SOURCES = tests/unit/test_hash.c tests/unit/testlib.h
 tests_unit_test_csv_SOURCES = tests/unit/test_csv.c tests/unit/testlib.h
 tests_unit_test_examples_SOURCES = tests/unit/test_examples.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_netlist_SOURCES = tests/unit/test_netlist.c tests/unit/testlib.h tests/unit/testsim.h

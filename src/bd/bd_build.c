@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include "bd_expr.h"
+#include "bd_hash.h"
 #include "bd_model.h"
 
 /* ---- owned strings ------------------------------------------------------------------------ */
@@ -72,6 +73,7 @@ struct scope {
   scope *parent;                  /* the instantiating scope: names not found here */
   sentry *ent;
   int nent;
+  bd_hash names;                  /* entry names to indices into ent */
   const char *what;               /* "diagram 'x'" for messages */
 };
 
@@ -122,9 +124,8 @@ typedef struct builder {
 } builder;
 
 static sentry *scope_find_local(scope *s, const char *name) {
-  for (int i = 0; i < s->nent; i++)
-    if (!strcmp(s->ent[i].name, name)) return &s->ent[i];
-  return NULL;
+  int i = bd_hash_find(&s->names, name);
+  return i < 0 ? NULL : &s->ent[i];
 }
 
 static sentry *scope_find(scope *s, const char *name) {
@@ -277,6 +278,7 @@ static scope *scope_new(builder *B, scope *parent, const char *what) {
 
 static void scope_free(scope *s) {
   for (int i = 0; i < s->nent; i++) bd_vec_free(&s->ent[i].num);
+  bd_hash_free(&s->names);
   free(s->ent);
   free(s);
 }
@@ -295,6 +297,9 @@ static int scope_fill(scope *s, const bd_nl_diagram *d, bd_err *e) {
     en->file = p->file;
     en->line = p->line;
     en->eval = s;
+    /* names are unique (bd_netlist.c refuses a second definition) */
+    if (bd_hash_add(&s->names, en->name, s->nent - 1, NULL) < 0)
+      return bd_err_set(e, p->file, p->line, "out of memory");
   }
   return 0;
 }

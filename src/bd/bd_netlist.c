@@ -12,6 +12,8 @@
 #include <libxml/parser.h>
 #include <libxml/xmlerror.h>
 
+#include "bd_hash.h"
+
 /* ---- paths -------------------------------------------------------------------------------- */
 
 char *bd_path_join(const char *base, const char *rel) {
@@ -325,8 +327,8 @@ static int parse_param(xmlNodePtr n, const char *file, bd_nl_param *p, bd_err *e
   return 0;
 }
 
-static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
-                           const char *owner, bd_err *e) {
+static int parse_params_in(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
+                           const char *owner, bd_hash *names, bd_err *e) {
   int cap = 0;
   for (xmlNodePtr c = n->children; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE) continue;
@@ -335,12 +337,22 @@ static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, in
                         c->name);
     GROW(*out, *nout, cap);
     if (parse_param(c, file, &(*out)[(*nout)++], e)) return -1;
-    for (int i = 0; i + 1 < *nout; i++)
-      if (!strcmp((*out)[i].name, (*out)[*nout - 1].name))
-        return bd_err_set(e, file, line_of(c), "parameter '%s' set twice (first on line %d)",
-                          (*out)[i].name, (*out)[i].line);
+    int first = -1, dup = bd_hash_add(names, (*out)[*nout - 1].name, *nout - 1, &first);
+    if (dup < 0) return bd_err_set(e, file, line_of(c), "out of memory");
+    if (dup)
+      return bd_err_set(e, file, line_of(c), "parameter '%s' set twice (first on line %d)",
+                        (*out)[first].name, (*out)[first].line);
   }
   return 0;
+}
+
+/* The <param> children of a <block> or <subsystem src> into *out (*nout of them). */
+static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
+                           const char *owner, bd_err *e) {
+  bd_hash names = {0};
+  int rc = parse_params_in(n, file, out, nout, owner, &names, e);
+  bd_hash_free(&names);
+  return rc;
 }
 
 static int valid_name(const char *s) {
@@ -364,55 +376,28 @@ static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_fi
                                 const char *text, size_t text_len,
                                 bd_err *e);
 
-/* The instance names of one diagram body, for the duplicate check: open addressing over
- * indices into d->insts (a scan of the earlier names per name made loading quadratic). */
-typedef struct nameset {
-  int *slot;   /* instance index + 1, 0 empty */
-  size_t cap;  /* a power of two */
-  size_t n;    /* names in the set */
-} nameset;
+/* The names of one diagram body, for the duplicate checks (a scan of the earlier names per
+ * name made loading quadratic): instance names to indices into d->insts, parameter names to
+ * indices into d->params. */
+typedef struct body_names {
+  bd_hash insts;
+  bd_hash params;
+} body_names;
 
-static size_t name_hash(const char *s) {
-  size_t h = 1469598103934665603u; /* FNV-1a */
-  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211u;
-  return h;
-}
-
-/* The earlier instance named like d->insts[i], or -1 after adding i; -2 when out of memory. */
-static int nameset_add(nameset *ns, const bd_nl_diagram *d, int i) {
-  if (2 * (ns->n + 1) > ns->cap) {
-    size_t nc = ns->cap ? 2 * ns->cap : 64;
-    int *slot = calloc(nc, sizeof(int));
-    if (!slot) return -2;
-    for (size_t k = 0; k < ns->cap; k++) {
-      if (!ns->slot[k]) continue;
-      size_t h = name_hash(d->insts[ns->slot[k] - 1].name) & (nc - 1);
-      while (slot[h]) h = (h + 1) & (nc - 1);
-      slot[h] = ns->slot[k];
-    }
-    free(ns->slot);
-    ns->slot = slot;
-    ns->cap = nc;
-  }
-  size_t h = name_hash(d->insts[i].name) & (ns->cap - 1);
-  for (; ns->slot[h]; h = (h + 1) & (ns->cap - 1))
-    if (!strcmp(d->insts[ns->slot[h] - 1].name, d->insts[i].name)) return ns->slot[h] - 1;
-  ns->slot[h] = i + 1;
-  ns->n++;
-  return -1;
-}
-
-static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *ns, bd_err *e);
+static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, body_names *ns,
+                         bd_err *e);
 
 /* Parse the children of a <diagram> or inline <subsystem> into d. */
 static int parse_body(loader *L, xmlNodePtr root, bd_nl_diagram *d, bd_err *e) {
-  nameset ns = {NULL, 0, 0};
+  body_names ns = {{0}, {0}};
   int rc = parse_body_in(L, root, d, &ns, e);
-  free(ns.slot);
+  bd_hash_free(&ns.insts);
+  bd_hash_free(&ns.params);
   return rc;
 }
 
-static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *ns, bd_err *e) {
+static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, body_names *ns,
+                         bd_err *e) {
   const char *file = d->file;
   int pcap = 0, icap = 0, incap = 0, outcap = 0, wcap = 0, lcap = 0;
   for (xmlNodePtr n = root->children; n; n = n->next) {
@@ -426,10 +411,11 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       bd_nl_param *p = &d->params[d->nparams - 1];
       if (!valid_name(p->name))
         return bd_err_set(e, file, line, "parameter name '%s' is not a valid name", p->name);
-      for (int i = 0; i + 1 < d->nparams; i++)
-        if (!strcmp(d->params[i].name, p->name))
-          return bd_err_set(e, file, line, "parameter '%s' defined twice (first on line %d)",
-                            p->name, d->params[i].line);
+      int first = -1, dup = bd_hash_add(&ns->params, p->name, d->nparams - 1, &first);
+      if (dup < 0) return bd_err_set(e, file, line, "out of memory");
+      if (dup)
+        return bd_err_set(e, file, line, "parameter '%s' defined twice (first on line %d)",
+                          p->name, d->params[first].line);
     } else if (is(n, "block") || is(n, "subsystem")) {
       int sub = is(n, "subsystem");
       GROW(d->insts, d->ninsts, icap);
@@ -444,9 +430,9 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       if (!valid_name(in->name))
         return bd_err_set(e, file, line,
                           "name '%s' is not valid (letters, digits, '_' and '-' only)", in->name);
-      int first = nameset_add(ns, d, d->ninsts - 1);
-      if (first == -2) return bd_err_set(e, file, line, "out of memory");
-      if (first >= 0)
+      int first = -1, dup = bd_hash_add(&ns->insts, in->name, d->ninsts - 1, &first);
+      if (dup < 0) return bd_err_set(e, file, line, "out of memory");
+      if (dup)
         return bd_err_set(e, file, line, "name '%s' already used on line %d", in->name,
                           d->insts[first].line);
       if (!sub) {

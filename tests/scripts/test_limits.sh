@@ -86,6 +86,31 @@ awk 'BEGIN { n = 300; print "<!-- expect: :" 3 + 257 ": parameters nested too de
   print "</diagram>" }' >"$tmp/chain_text.xml"
 error_case "$tmp/chain_text.xml"
 
+# ---- load time is linear in the number of parameters -------------------------------------
+# 100,000 diagram parameters (each defined through an earlier one) and a block with 20,000
+# parameters, of which a few are unknown: the duplicate checks and the name lookups scanned
+# every earlier name (quadratic: about 25 s for these); now about half a second
+awk 'BEGIN { n = 100000; print "<diagram name=\"x\" format=\"1\">"
+  print "  <param name=\"p0\" value=\"1\"/>"
+  for (i = 1; i < n; i++) print "  <param name=\"p" i "\" value=\"1+p" int(i / 2) "\"/>"
+  for (k = 0; k < 100; k++)
+    print "  <block name=\"c" k "\" type=\"constant\"><param name=\"value\" value=\"p" n - 1 - k "\"/></block>"
+  print "</diagram>" }' >"$tmp/params.xml"
+start=$(date +%s)
+timeout 10 "$ALPHASIM" run -q "$tmp/params.xml" --stop 0 >"$tmp/out" 2>&1
+rc=$?
+secs=$(($(date +%s) - start))
+[ $rc -eq 0 ] && ok "100,000 parameters load in about ${secs} s" \
+  || fail "100,000 parameters: status $rc after ${secs} s (timeout 10 s): $(head -c 300 "$tmp/out")"
+awk 'BEGIN { n = 20000; print "<!-- expect: :" n + 4 ": parameter \x27q5\x27 set twice -->"
+  print "<diagram name=\"x\" format=\"1\">"
+  print "  <block name=\"c\" type=\"constant\">"
+  for (i = 0; i < n; i++) print "    <param name=\"q" i "\" value=\"1\"/>"
+  print "    <param name=\"q5\" value=\"1\"/>"
+  print "  </block>"
+  print "</diagram>" }' >"$tmp/block_params.xml"
+error_case "$tmp/block_params.xml"
+
 # ---- DTDs are refused from the parse, however the text hides them ------------------------
 # refused: exit 2, one line naming FILE:LINE and DTDs, within a few seconds (timeout: a billion
 # laughs that got through would keep libxml2 busy for minutes)
