@@ -286,6 +286,7 @@ error_tests = \
 	tests/errors/ragged_csv.xml \
 	tests/errors/recursive_subsystem.xml \
 	tests/errors/schema_text_in_block.xml \
+	tests/errors/step_budget.xml \
 	tests/errors/table_incomplete_grid.xml \
 	tests/errors/table_nan_csv.xml \
 	tests/errors/table_nan_xml.xml \

@@ -14,6 +14,11 @@ typedef enum bd_solver_kind {
   BD_SOLVER_RK8PD     /* GSL odeiv2: Runge-Kutta Prince-Dormand 8(9) */
 } bd_solver_kind;
 
+/* Default budgets of a run (bd_opts.max_steps, bd_opts.max_log_bytes; doc/security.md). */
+#define BD_MAX_STEPS 100000000L          /* major steps (1e8: 11.5 days at 0.01 s) */
+#define BD_MAX_STEPS_LIMIT 1000000000000L /* the largest budget that may be asked for (1e12) */
+#define BD_MAX_LOG_BYTES (1LL << 30)     /* CSV log size, bytes (1 GiB) */
+
 /* How to load a model. Zero-initialise and fill what you need. */
 typedef struct bd_opts {
   const bd_type *const *registry;  /* NULL-terminated table of block types (required) */
@@ -31,6 +36,12 @@ typedef struct bd_opts {
                                       path still names it and is the base of its relative
                                       paths (a diagram edited in memory, `alphasim diagnose`) */
   size_t text_len;
+  long max_steps;                  /* step budget: a run of more major steps is refused at
+                                      load and by bd_model_set_times, before it starts
+                                      (0: BD_MAX_STEPS; at most BD_MAX_STEPS_LIMIT) */
+  long long max_log_bytes;         /* log size budget: a run whose CSV log grows past it
+                                      fails, and the partial log is removed (0:
+                                      BD_MAX_LOG_BYTES) */
   int keep_on_error;               /* return a partial model for drawing when the netlist
                                       was built but does not compile (algebraic loops, open
                                       inputs, width mismatches, bad solver settings);

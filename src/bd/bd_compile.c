@@ -558,6 +558,21 @@ static int setting(bd_model *m, const char *cli, const char *xml, double def, co
   return 0;
 }
 
+int bd_step_budget(bd_model *m, double t0, double t1, const char *file, int line, bd_err *e) {
+  long max = m->opts.max_steps ? m->opts.max_steps : BD_MAX_STEPS;
+  if (max < 1 || max > BD_MAX_STEPS_LIMIT)
+    return bd_err_set(e, "command line", 0, "--max-steps %ld: give 1 to %g", max,
+                      (double)BD_MAX_STEPS_LIMIT);
+  double steps = floor((t1 - t0) / m->h + 1e-9);
+  if (!(steps <= (double)max))
+    return bd_err_set(e, file, line,
+                      "bad solver settings: %.4g steps (%g to %g s in steps of %g s) exceed the "
+                      "step budget of %ld steps (raise it with --max-steps)",
+                      steps, t0, t1, m->h, max);
+  m->nsteps = (long)steps;
+  return 0;
+}
+
 int bd_solver_settings(bd_model *m, bd_err *e) {
   const bd_nl_diagram *r = m->nl->root;
   const bd_nl_solver *s = &r->solver;
@@ -597,10 +612,7 @@ int bd_solver_settings(bd_model *m, bd_err *e) {
   if (!(m->h > 0)) return bd_err_set(e, f, l, "bad solver settings: step must be > 0 (got %g)", m->h);
   if (!(m->t1 >= m->t0))
     return bd_err_set(e, f, l, "bad solver settings: stop (%g) is before start (%g)", m->t1, m->t0);
-  double steps = (m->t1 - m->t0) / m->h;
-  if (steps > 1e10)
-    return bd_err_set(e, f, l, "bad solver settings: %.3g steps is too many", steps);
-  m->nsteps = (long)floor(steps + 1e-9);
+  if (bd_step_budget(m, m->t0, m->t1, f, l, e)) return -1;
   if (!(m->rtol > 0) || !(m->atol > 0))
     return bd_err_set(e, r->file, s->line, "bad solver settings: rtol and atol must be > 0");
   if (m->max_step < 0)

@@ -67,11 +67,13 @@ void bd_model_set_observer(bd_model *m, bd_observer fn, void *ctx) {
 int bd_model_set_times(bd_model *m, double start, double stop, bd_err *e) {
   if (!isfinite(start) || !isfinite(stop) || !(stop >= start))
     return bd_err_set(e, NULL, 0, "bad run times: start %g s, stop %g s", start, stop);
-  double steps = (stop - start) / m->h;
-  if (steps > 1e10) return bd_err_set(e, NULL, 0, "bad run times: %.3g steps", steps);
+  long keep = m->nsteps;
+  if (bd_step_budget(m, start, stop, NULL, 0, e)) {
+    m->nsteps = keep;
+    return -1;
+  }
   m->t0 = start;
   m->t1 = stop;
-  m->nsteps = (long)floor(steps + 1e-9);
   return 0;
 }
 

@@ -134,13 +134,18 @@ void bd_build_free(bd_model *m);
 /* bd_compile.c: solver settings (called by bd_build before blocks are configured, so blocks
  * can read the step); widths, sort, buffers, schedule. */
 int bd_solver_settings(bd_model *m, bd_err *e);
+/* Set m->nsteps for a run from t0 to t1 (s) in steps of m->h, or -1 with e set (at file:line)
+ * when that passes the step budget, m->opts.max_steps (doc/security.md). */
+int bd_step_budget(bd_model *m, double t0, double t1, const char *file, int line, bd_err *e);
 int bd_compile(bd_model *m, bd_err *e);
 /* bd_sim.c */
 int bd_sim_run(bd_model *m, bd_err *e);
 /* bd_log.c */
 typedef struct bd_logw bd_logw;
 bd_logw *bd_log_open(bd_model *m, bd_err *e);
-void bd_log_row(bd_logw *w, double t);
+/* One row at time t; -1 with e set when the log passed its size budget (m->opts.max_log_bytes)
+ * or a write failed: the caller then closes it without committing (the file is removed). */
+int bd_log_row(bd_logw *w, double t, bd_err *e);
 int bd_log_close(bd_logw *w, int commit, bd_err *e);
 
 /* Evaluate a solver/logging attribute (an expression over the root parameters). */

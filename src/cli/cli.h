@@ -39,6 +39,13 @@ typedef struct cli_strs {
 int cli_strs_add(cli_strs *s, const char *v);
 void cli_strs_free(cli_strs *s);
 
+/* Parse a --max-steps budget: a whole number 1..BD_MAX_STEPS_LIMIT ("200000000", "2e8");
+ * CLI_ERROR with a usage error for cmd, else 0 with *out set. */
+int cli_steps_arg(const char *cmd, const char *s, long *out);
+/* Parse a size in bytes with an optional K, M, G or T suffix (powers of 1024: "512M") for
+ * option opt (--max-log-size); CLI_ERROR with a usage error for cmd, else 0. */
+int cli_bytes_arg(const char *cmd, const char *opt, const char *s, long long *out);
+
 /* Parse a picture size "WxH" (100..10000 pixels each); -1 with a usage error for cmd. */
 int cli_size_arg(const char *cmd, const char *s, int *w, int *h);
 

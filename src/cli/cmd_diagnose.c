@@ -40,6 +40,7 @@ static const char diagnose_help[] =
     "      --jobs N           simulations at once (default: the CPUs, at most 4)\n"
     "  -s, --set NAME=VALUE   override a root parameter of the vehicle (repeatable)\n"
     "      --data DIR         data directory with fuels.csv and cycles/\n"
+    "      --max-steps N      refuse a simulation of more than N steps (default 1e8)\n"
     "  -v, --verbose          progress on stderr\n"
     "  -h, --help             this text\n\n"
     "Exit status 0, or 2 on bad input (one message naming the file, row and column); nothing\n"
@@ -48,7 +49,7 @@ static const char diagnose_help[] =
 
 int cmd_diagnose(int argc, char **argv) {
   enum { O_VAL = 1, O_JSON, O_PLOTS, O_WARM, O_TIME, O_SPEED, O_FUEL, O_ENG, O_GEAR, O_TRQ,
-         O_CUR, O_DENS, O_TFUEL, O_PHASES, O_EFFECTS, O_MAXFX, O_JOBS, O_DATA };
+         O_CUR, O_DENS, O_TFUEL, O_PHASES, O_EFFECTS, O_MAXFX, O_JOBS, O_DATA, O_STEPS };
   static const struct option lo[] = {
       {"output", required_argument, NULL, 'o'},      {"validate", required_argument, NULL, O_VAL},
       {"json", no_argument, NULL, O_JSON},           {"plots", required_argument, NULL, O_PLOTS},
@@ -62,6 +63,7 @@ int cmd_diagnose(int argc, char **argv) {
       {"max-effects", required_argument, NULL, O_MAXFX},
       {"jobs", required_argument, NULL, O_JOBS},     {"set", required_argument, NULL, 's'},
       {"data", required_argument, NULL, O_DATA},     {"verbose", no_argument, NULL, 'v'},
+      {"max-steps", required_argument, NULL, O_STEPS},
       {"help", no_argument, NULL, 'h'},              {NULL, 0, NULL, 0}};
   pr_diag_opts o = {0};
   cli_strs set = {0};
@@ -142,6 +144,9 @@ int cmd_diagnose(int argc, char **argv) {
         if (cli_strs_add(&set, optarg)) goto done;
         break;
       case O_DATA: data_opt = optarg; break;
+      case O_STEPS:
+        if (cli_steps_arg("diagnose", optarg, &o.max_steps)) goto done;
+        break;
       case 'v': o.verbose++; break;
       case 'h':
         fputs(diagnose_help, stdout);

@@ -21,11 +21,15 @@ static const char run_help[] =
     "      --start T          start time, s (may be negative)\n"
     "      --stop T           stop time, s\n"
     "      --decimation N     log every Nth step\n"
+    "      --max-steps N      refuse a run of more than N steps before it starts (default\n"
+    "                         1e8; doc/security.md)\n"
+    "      --max-log-size SIZE  stop the run, remove the partial log and exit 2 when the log\n"
+    "                         grows past SIZE bytes (K, M, G suffixes; default 1G)\n"
     "  -q, --quiet            print nothing on success\n"
     "  -h, --help             this text\n";
 
 static const char check_help[] =
-    "usage: alphasim check MODEL.xml [--set NAME=VALUE]...\n"
+    "usage: alphasim check MODEL.xml [--set NAME=VALUE]... [--max-steps N]\n"
     "Validate a diagram (and every subsystem file it uses) against the netlist schema, then\n"
     "load and compile it. Prints a summary; exit 0 when it would run, 2 with FILE:LINE: message.\n";
 
@@ -42,6 +46,7 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
       {"set", required_argument, NULL, 's'},    {"solver", required_argument, NULL, 1},
       {"step", required_argument, NULL, 2},     {"start", required_argument, NULL, 3},
       {"stop", required_argument, NULL, 4},     {"decimation", required_argument, NULL, 5},
+      {"max-steps", required_argument, NULL, 6}, {"max-log-size", required_argument, NULL, 7},
       {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
       {NULL, 0, NULL, 0}};
   memset(a, 0, sizeof *a);
@@ -50,7 +55,7 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
   opterr = 0;
   int c;
   while ((c = getopt_long(argc, argv, "o:l:s:qh", lo, NULL)) != -1) {
-    if (!allow_run_opts && c != 's' && c != 'h' && c != 'q' && c != '?')
+    if (!allow_run_opts && c != 's' && c != 'h' && c != 'q' && c != '?' && c != 6)
       return cli_usage_error(cmd, "option '%s' is for 'alphasim run'", argv[optind - 1]);
     switch (c) {
       case 'o': a->o.output = optarg; break;
@@ -61,6 +66,12 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
       case 3: a->o.start = optarg; break;
       case 4: a->o.stop = optarg; break;
       case 5: a->o.decimation = optarg; break;
+      case 6:
+        if (cli_steps_arg(cmd, optarg, &a->o.max_steps)) return CLI_ERROR;
+        break;
+      case 7:
+        if (cli_bytes_arg(cmd, "--max-log-size", optarg, &a->o.max_log_bytes)) return CLI_ERROR;
+        break;
       case 'q': a->quiet = 1; break;
       case 'h': fputs(allow_run_opts ? run_help : check_help, stdout); return -1;
       default: return cli_usage_error(cmd, "unknown option '%s'", argv[optind - 1]);

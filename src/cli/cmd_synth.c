@@ -33,6 +33,7 @@ static const char synth_help[] =
     "      --test-fuel NAME   fuel whose density converts g/s to cc/s (default tier2_cert)\n"
     "  -s, --set NAME=VALUE   override a root parameter of the vehicle (repeatable)\n"
     "      --data DIR         data directory with fuels.csv and cycles/\n"
+    "      --max-steps N      refuse a simulation of more than N steps (default 1e8)\n"
     "  -q, --quiet            no summary line\n"
     "  -h, --help             this text\n";
 
@@ -46,7 +47,7 @@ static int number(const char *opt, const char *s, double lo, double hi, double *
 
 int cmd_synth(int argc, char **argv) {
   enum { O_WARM = 1, O_LAG, O_WIN, O_NOISE, O_NREL, O_QUANT, O_SEED, O_DRIFT, O_TFUEL, O_DATA,
-         O_DT, O_CHAN };
+         O_DT, O_CHAN, O_STEPS };
   static const struct option lo[] = {
       {"cycle", required_argument, NULL, 'c'},  {"output", required_argument, NULL, 'o'},
       {"effect", required_argument, NULL, 'e'}, {"param", required_argument, NULL, 'p'},
@@ -58,6 +59,7 @@ int cmd_synth(int argc, char **argv) {
       {"set", required_argument, NULL, 's'},    {"data", required_argument, NULL, O_DATA},
       {"dt", required_argument, NULL, O_DT},     {"channels", no_argument, NULL, O_CHAN},
       {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+      {"max-steps", required_argument, NULL, O_STEPS},
       {NULL, 0, NULL, 0}};
   pr_synth_opts o = {0};
   o.window_s = 1;
@@ -146,6 +148,9 @@ int cmd_synth(int argc, char **argv) {
         if (cli_strs_add(&set, optarg)) goto done;
         break;
       case O_DATA: data_opt = optarg; break;
+      case O_STEPS:
+        if (cli_steps_arg("synth", optarg, &o.max_steps)) goto done;
+        break;
       case 'q': quiet = 1; break;
       case 'h':
         fputs(synth_help, stdout);

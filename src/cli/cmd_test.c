@@ -38,6 +38,9 @@ static const char test_help[] =
     "  -s, --set NAME=VALUE   override a root parameter of the vehicle (repeatable)\n"
     "      --data DIR         data directory with fuels.csv and cycles/ (default: $ALPHASIM_DATA,\n"
     "                         else the installed data, else the source tree's)\n"
+    "      --max-steps N      refuse a run of more than N steps (default 1e8; doc/security.md)\n"
+    "      --max-log-size SIZE  fail a run whose series CSV grows past SIZE bytes (K, M, G\n"
+    "                         suffixes; default 1G)\n"
     "  -h, --help             this text\n\n"
     "The vehicle diagram has a root parameter 'cycle' (the procedures set it to each cycle's\n"
     "CSV), one test_meter block and optionally one energy_audit block (doc/procedures.md).\n";
@@ -150,11 +153,14 @@ int cmd_test(int argc, char **argv) {
       {"fuel", required_argument, NULL, 3},    {"series", required_argument, NULL, 4},
       {"set", required_argument, NULL, 's'},   {"data", required_argument, NULL, 5},
       {"plots", required_argument, NULL, 6},   {"help", no_argument, NULL, 'h'},
+      {"max-steps", required_argument, NULL, 7}, {"max-log-size", required_argument, NULL, 8},
       {NULL, 0, NULL, 0}};
   int want[PR_NTEST] = {0}, combined = 0, json = 0, audit = 0, any_cycle = 0, rc = CLI_ERROR;
   int series_started = 0, ch;
   const char *fuel_name = "tier2_cert", *series = NULL, *data_opt = NULL, *plots = NULL;
   int vintage = -1; /* -1: the vehicle's (its test_meter's vintage) */
+  long max_steps = 0;         /* 0: the runtime's default budgets */
+  long long max_log_bytes = 0;
   cli_strs set = {0};
   pr_results *res = NULL;
   char suffix[64];
@@ -188,6 +194,12 @@ int cmd_test(int argc, char **argv) {
         break;
       case 5: data_opt = optarg; break;
       case 6: plots = optarg; break;
+      case 7:
+        if (cli_steps_arg("test", optarg, &max_steps)) goto out;
+        break;
+      case 8:
+        if (cli_bytes_arg("test", "--max-log-size", optarg, &max_log_bytes)) goto out;
+        break;
       case 'h':
         fputs(test_help, stdout);
         rc = CLI_OK;
@@ -254,6 +266,8 @@ int cmd_test(int argc, char **argv) {
   po.series_dir = series;
   po.series_suffix = suffix;
   pr_vehicle veh = {vehicle, bk_registry, set.v, set.n};
+  veh.max_steps = max_steps;
+  veh.max_log_bytes = max_log_bytes;
   series_started = series != NULL;
   for (int id = 0; id < PR_NTEST; id++) {
     if (!want[id]) continue;

@@ -1,4 +1,5 @@
 /* main.c: alphasim entry point: dispatch to subcommands. */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,6 +65,37 @@ int cli_strs_add(cli_strs *s, const char *v) {
     s->cap = nc;
   }
   s->v[s->n++] = v;
+  return 0;
+}
+
+int cli_steps_arg(const char *cmd, const char *s, long *out) {
+  char *end;
+  double v = strtod(s, &end);
+  if (end == s || *end || !(v >= 1 && v <= (double)BD_MAX_STEPS_LIMIT) || v != floor(v))
+    return cli_usage_error(cmd, "--max-steps '%s': give a whole number of steps, 1 to %g", s,
+                           (double)BD_MAX_STEPS_LIMIT);
+  *out = (long)v;
+  return 0;
+}
+
+int cli_bytes_arg(const char *cmd, const char *opt, const char *s, long long *out) {
+  char *end;
+  double v = strtod(s, &end);
+  double k = 1;
+  if (end != s && end[0] && !end[1]) {
+    switch (end[0]) {
+      case 'k': case 'K': k = 1024.0; end++; break;
+      case 'm': case 'M': k = 1024.0 * 1024; end++; break;
+      case 'g': case 'G': k = 1024.0 * 1024 * 1024; end++; break;
+      case 't': case 'T': k = 1024.0 * 1024 * 1024 * 1024; end++; break;
+      default: break;
+    }
+  }
+  v *= k;
+  if (end == s || *end || !(v >= 1 && v <= 9e18))
+    return cli_usage_error(cmd, "%s '%s': give a size in bytes, optionally with K, M, G or T",
+                           opt, s);
+  *out = (long long)v;
   return 0;
 }
 

@@ -31,6 +31,7 @@ typedef struct pr_diag_opts {
   const char *only;                /* comma-separated effect names to consider (NULL: all) */
   int jobs;                        /* simulations at once (0: the number of CPUs, at most 4) */
   int verbose;                     /* progress on stderr */
+  long max_steps;                  /* step budget of each simulation (0: BD_MAX_STEPS) */
 } pr_diag_opts;
 
 /* Fuel error summary of a set of samples. */

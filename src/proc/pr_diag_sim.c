@@ -421,6 +421,7 @@ static void job_exec(dg_job *j) {
   snprintf(soak, sizeof soak, "soak=%.17g", run_soak(f, j->run));
   set[ns++] = soak;
   pr_vehicle v = {D->o.vehicle, D->o.registry, set, ns, NULL, j->text, j->len};
+  v.max_steps = D->o.max_steps;
   const double stop = run->t1 - run->t0;
   pr_model *pm = pr_model_load(&v, j->plain ? f->plain[j->run] : f->cycle[j->run], stop,
                                &j->err);

@@ -16,6 +16,8 @@ typedef struct pr_vehicle {
   const char *step;        /* solver step override (seconds, text), or NULL: the diagram's */
   const char *text;        /* the diagram's XML in memory (NULL: read path), as bd_opts.text */
   size_t text_len;
+  long max_steps;          /* step budget of each run, as bd_opts.max_steps (0: default) */
+  long long max_log_bytes; /* size budget of each series CSV, as bd_opts.max_log_bytes */
 } pr_vehicle;
 
 /* Most extra signals one model records besides the test meter's (pr_model_watch). */

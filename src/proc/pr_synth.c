@@ -70,6 +70,7 @@ static int simulate(const pr_synth_opts *o, const char *text, size_t len, int so
     set[n++] = s;
   }
   pr_vehicle v = {o->vehicle, o->registry, set, n, NULL, text, len};
+  v.max_steps = o->max_steps;
   pr_model *pm = pr_model_load(&v, o->cycle, end_s, e);
   if (!pm) return -1;
   const int rc = pr_model_run(pm, end_s, 0, end_s, NULL, run, e);

@@ -39,6 +39,7 @@ typedef struct pr_synth_opts {
   const char *drift;                   /* an effect outside the library, for tests:
                                           "T0:T1:FRACTION" multiplies the readings from T0 to
                                           T1 by 1 + FRACTION x (t - T0)/(T1 - T0) */
+  long max_steps;                      /* step budget of each simulation (0: BD_MAX_STEPS) */
 } pr_synth_opts;
 
 typedef struct pr_synth_result {

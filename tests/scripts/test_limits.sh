@@ -155,5 +155,66 @@ if command -v iconv >/dev/null 2>&1; then
     || fail "UTF-16: $(cat "$tmp/err")"
 fi
 
+# ---- step and log-size budgets ------------------------------------------------------------
+# status, one stderr line holding TEXT, no output file and no temporary left in $tmp/run
+budget_refused() { # WHAT TEXT COMMAND...
+  what=$1 text=$2; shift 2
+  rm -rf "$tmp/run"; mkdir "$tmp/run"
+  timeout 20 "$@" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "$text" "$tmp/err" &&
+     [ -z "$(ls "$tmp/run")" ]; then
+    ok "$what: $(cat "$tmp/err")"
+  else
+    fail "$what: status $rc, left: $(ls "$tmp/run"): $(head -c 300 "$tmp/err")"
+  fi
+}
+cat >"$tmp/steps.xml" <<'XML'
+<diagram name="s" format="1">
+  <solver step="0.01" stop="10"/>
+  <block name="c" type="constant"><param name="value" value="1.5"/></block>
+  <block name="x" type="integrator"/>
+  <wire from="c" to="x"/>
+  <log signal="x"/>
+</diagram>
+XML
+# 1,000 steps: within a budget of 1,000, refused by one of 999 (before any output is written)
+"$ALPHASIM" run -q "$tmp/steps.xml" -o "$tmp/ok.csv" --max-steps 1000 \
+  && [ "$(wc -l <"$tmp/ok.csv")" -eq 1002 ] && ok "1,000 steps within --max-steps 1000" \
+  || fail "--max-steps 1000"
+budget_refused "run --max-steps 999" "exceed the step budget of 999 steps" \
+  "$ALPHASIM" run "$tmp/steps.xml" -o "$tmp/run/out.csv" --max-steps 999
+budget_refused "check --max-steps 999" "exceed the step budget of 999 steps" \
+  "$ALPHASIM" check "$tmp/steps.xml" --max-steps 999
+# the default budget (1e8) refuses 1e10 steps before starting; --max-steps raises it
+budget_refused "10^10 steps by default" "exceed the step budget of 100000000 steps" \
+  "$ALPHASIM" run "$tmp/steps.xml" --stop 1e8 -o "$tmp/run/out.csv"
+sed 's/stop="10"/stop="1e8"/' "$tmp/steps.xml" >"$tmp/steps_1e10.xml"
+budget_refused "10^10 steps in the diagram" ":2: bad solver settings: 1e+10 steps" \
+  "$ALPHASIM" check "$tmp/steps_1e10.xml"
+"$ALPHASIM" check -q "$tmp/steps_1e10.xml" --max-steps 1e10 \
+  && ok "check --max-steps 1e10 accepts 10^10 steps" || fail "check --max-steps 1e10"
+budget_refused "--max-steps 0" "max-steps '0'" "$ALPHASIM" run "$tmp/steps.xml" --max-steps 0
+budget_refused "--max-steps 2.5" "max-steps '2.5'" "$ALPHASIM" check "$tmp/steps.xml" --max-steps 2.5
+# the procedures' runs have the budget too (refused at load, before the first cycle runs)
+vehicle=$top_srcdir/diagrams/vehicles/camry_2018.xml
+budget_refused "test --max-steps 1000" "exceed the step budget of 1000 steps" \
+  "$ALPHASIM" test "$vehicle" --cycle hwfet --max-steps 1000 --data "$top_srcdir/data"
+budget_refused "synth --max-steps 1000" "exceed the step budget of 1000 steps" \
+  "$ALPHASIM" synth "$vehicle" --cycle udds --effect road_grade -o "$tmp/run/m.csv" \
+  --max-steps 1000 --data "$top_srcdir/data"
+# a log that grows past its budget stops the run: exit 2, the partial log removed, an existing
+# file of that name left as it was
+echo "old contents" >"$tmp/keep.csv"
+budget_refused "--max-log-size 10K" "size budget of 10240 bytes" \
+  "$ALPHASIM" run "$tmp/steps.xml" -o "$tmp/run/out.csv" --max-log-size 10K
+"$ALPHASIM" run "$tmp/steps.xml" -o "$tmp/keep.csv" --max-log-size 10K 2>/dev/null
+[ $? -eq 2 ] && [ "$(cat "$tmp/keep.csv")" = "old contents" ] && [ "$(ls "$tmp" | grep -c 'keep.csv.')" -eq 0 ] \
+  && ok "a log over budget leaves an existing file untouched" || fail "log budget: existing file"
+"$ALPHASIM" run -q "$tmp/steps.xml" -o "$tmp/big.csv" --max-log-size 1M \
+  && [ "$(wc -l <"$tmp/big.csv")" -eq 1002 ] && ok "the same log within --max-log-size 1M" \
+  || fail "--max-log-size 1M"
+budget_refused "--max-log-size 12X" "max-log-size '12X'" "$ALPHASIM" run "$tmp/steps.xml" --max-log-size 12X
+
 [ $fails -eq 0 ] || { echo "$fails failure(s)"; exit 1; }
 echo "all limits hold"
