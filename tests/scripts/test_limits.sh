@@ -89,7 +89,7 @@ error_case "$tmp/chain_text.xml"
 # ---- load time is linear in the number of parameters -------------------------------------
 # 100,000 diagram parameters (each defined through an earlier one) and a block with 20,000
 # parameters, of which a few are unknown: the duplicate checks and the name lookups scanned
-# every earlier name (quadratic: about 25 s for these); now about half a second
+# every earlier name (quadratic: 30 s for these, measured); now under a second
 awk 'BEGIN { n = 100000; print "<diagram name=\"x\" format=\"1\">"
   print "  <param name=\"p0\" value=\"1\"/>"
   for (i = 1; i < n; i++) print "  <param name=\"p" i "\" value=\"1+p" int(i / 2) "\"/>"
