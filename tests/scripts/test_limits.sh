@@ -87,21 +87,39 @@ awk 'BEGIN { n = 300; print "<!-- expect: :" 3 + 257 ": parameters nested too de
 error_case "$tmp/chain_text.xml"
 
 # ---- load time is linear in the number of parameters -------------------------------------
-# 100,000 diagram parameters (each defined through an earlier one) and a block with 20,000
-# parameters, of which a few are unknown: the duplicate checks and the name lookups scanned
-# every earlier name (quadratic: 30 s for these, measured); now under a second
-awk 'BEGIN { n = 100000; print "<diagram name=\"x\" format=\"1\">"
-  print "  <param name=\"p0\" value=\"1\"/>"
-  for (i = 1; i < n; i++) print "  <param name=\"p" i "\" value=\"1+p" int(i / 2) "\"/>"
-  for (k = 0; k < 100; k++)
-    print "  <block name=\"c" k "\" type=\"constant\"><param name=\"value\" value=\"p" n - 1 - k "\"/></block>"
-  print "</diagram>" }' >"$tmp/params.xml"
-start=$(date +%s)
-timeout 10 "$ALPHASIM" run -q "$tmp/params.xml" --stop 0 >"$tmp/out" 2>&1
-rc=$?
-secs=$(($(date +%s) - start))
-[ $rc -eq 0 ] && ok "100,000 parameters load in about ${secs} s" \
-  || fail "100,000 parameters: status $rc after ${secs} s (timeout 10 s): $(head -c 300 "$tmp/out")"
+# N diagram parameters (each defined through an earlier one) used by 100 blocks: the duplicate
+# checks and the name lookups scanned every earlier name, so 4 times the parameters took 16
+# times as long (100,000 took 30 s). Compare the CPU time of loads of 10,000 and 40,000:
+# about 4 times is linear; fail at 9 times (a margin for noise, below the quadratic 16), unless
+# 40,000 took under 0.25 s (too fast to be quadratic: that took 1.85 s; the clock ticks at 10 ms).
+params() { # N FILE
+  awk -v n=$1 'BEGIN { print "<diagram name=\"x\" format=\"1\">"
+    print "  <param name=\"p0\" value=\"1\"/>"
+    for (i = 1; i < n; i++) print "  <param name=\"p" i "\" value=\"1+p" int(i / 2) "\"/>"
+    for (k = 0; k < 100; k++)
+      print "  <block name=\"c" k "\" type=\"constant\"><param name=\"value\" value=\"p" n - 1 - k "\"/></block>"
+    print "</diagram>" }' >"$2"
+}
+# CPU seconds (user + system) of this shell's children so far into cpu: `times` must run in
+# this shell (a $(...) subshell has children of its own), second line
+child_cpu() { # sets cpu
+  times >"$tmp/times"
+  cpu=$(awk 'NR == 2 { gsub(/[ms]/, " "); print $1 * 60 + $2 + $3 * 60 + $4 }' "$tmp/times")
+}
+params 10000 "$tmp/params1.xml"
+params 40000 "$tmp/params4.xml"
+child_cpu; c0=$cpu
+timeout 60 "$ALPHASIM" run -q "$tmp/params1.xml" --stop 0 >"$tmp/out" 2>&1 || fail "10,000 parameters: $(head -c 300 "$tmp/out")"
+child_cpu; c1=$cpu
+timeout 60 "$ALPHASIM" run -q "$tmp/params4.xml" --stop 0 >"$tmp/out" 2>&1 || fail "40,000 parameters: $(head -c 300 "$tmp/out")"
+child_cpu; c2=$cpu
+verdict=$(awk -v a="$c0" -v b="$c1" -v c="$c2" 'BEGIN {
+  t1 = b - a; t4 = c - b; if (t1 < 0.01) t1 = 0.01   # the clock ticks at 10 ms
+  r = t4 / t1; printf "%s %.2f s and %.2f s: %.1f times\n", (r < 9 || t4 < 0.25 ? "ok" : "bad"), t1, t4, r }')
+case $verdict in
+  ok*) ok "load time linear: 10,000 and 40,000 parameters in ${verdict#ok }" ;;
+  *) fail "load time not linear: 10,000 and 40,000 parameters in ${verdict#bad }" ;;
+esac
 awk 'BEGIN { n = 20000; print "<!-- expect: :" n + 4 ": parameter \x27q5\x27 set twice -->"
   print "<diagram name=\"x\" format=\"1\">"
   print "  <block name=\"c\" type=\"constant\">"
