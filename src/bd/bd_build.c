@@ -137,26 +137,29 @@ static sentry *scope_find(scope *s, const char *name) {
 }
 
 /* Longest chain of parameters defined through other parameters (p0 = p1, p1 = p2, ...):
- * evaluation recurses once per link, so the chain is bounded rather than the stack. */
+ * evaluation recurses once per link, so the chain is bounded rather than the stack. The
+ * expressions along a chain are bounded too, in all (BD_EXPR_MAX_TOTAL_DEPTH levels: each
+ * link adds one level to the depth at which its name was used). */
 #define BD_PARAM_MAX_DEPTH 256
 
-static int entry_eval_d(sentry *en, int depth, bd_err *e);
-static int entry_eval(sentry *en, bd_err *e) { return entry_eval_d(en, 0, e); }
+static int entry_eval_d(sentry *en, int links, int level, bd_err *e);
+static int entry_eval(sentry *en, bd_err *e) { return entry_eval_d(en, 0, 0, e); }
 
 typedef struct rctx {
   scope *s;
   bd_err *e;
-  int depth; /* parameters being evaluated around this expression */
+  int links; /* parameters being evaluated around this expression */
 } rctx;
 
-static int resolve_name(void *ctx, const char *name, bd_vec *out, char *msg, size_t n) {
+static int resolve_name(void *ctx, const char *name, int level, bd_vec *out, char *msg,
+                        size_t n) {
   rctx *r = ctx;
   sentry *en = scope_find(r->s, name);
   if (!en) {
     snprintf(msg, n, "unknown parameter '%s'", name);
     return -1;
   }
-  if (entry_eval_d(en, r->depth + 1, r->e)) {
+  if (entry_eval_d(en, r->links + 1, level + 1, r->e)) {
     snprintf(msg, n, "parameter '%s' cannot be evaluated", name);
     return -1;
   }
@@ -167,15 +170,21 @@ static int resolve_name(void *ctx, const char *name, bd_vec *out, char *msg, siz
   return 0;
 }
 
-/* Evaluate numeric text in scope s, then apply unit (if any); depth as entry_eval_d's. */
+/* Evaluate numeric text in scope s, then apply unit (if any); links and level as
+ * entry_eval_d's. */
 static int eval_numeric_d(scope *s, const char *text, const char *unit, const char *file,
-                          int line, const char *what, bd_vec *out, int depth, bd_err *e) {
-  char msg[1024];
-  rctx r = {s, e, depth};
-  if (bd_expr_eval(text, resolve_name, &r, out, msg, sizeof msg)) {
+                          int line, const char *what, bd_vec *out, int links, int level,
+                          bd_err *e) {
+  enum { MSG = 1024 };
+  char *msg = malloc(MSG); /* not on the stack: this frame recurses once per parameter link */
+  if (!msg) return bd_err_set(e, file, line, "out of memory");
+  rctx r = {s, e, links};
+  if (bd_expr_eval_at(text, level, resolve_name, &r, out, msg, MSG)) {
     if (!e->set) bd_err_set(e, file, line, "%s: unparsable expression: %s", what, msg);
+    free(msg);
     return -1;
   }
+  free(msg);
   for (int i = 0; i < out->n; i++)
     if (isnan(out->v[i])) {
       bd_vec_free(out);
@@ -196,15 +205,16 @@ static int eval_numeric_d(scope *s, const char *text, const char *unit, const ch
 
 static int eval_numeric(scope *s, const char *text, const char *unit, const char *file, int line,
                         const char *what, bd_vec *out, bd_err *e) {
-  return eval_numeric_d(s, text, unit, file, line, what, out, 0, e);
+  return eval_numeric_d(s, text, unit, file, line, what, out, 0, 0, e);
 }
 
-/* Evaluate en (once); depth counts the parameters whose evaluation led here. */
-static int entry_eval_d(sentry *en, int depth, bd_err *e) {
+/* Evaluate en (once); links counts the parameters whose evaluation led here, level the
+ * expression nesting (bd_expr_eval_at) at which it was used. */
+static int entry_eval_d(sentry *en, int links, int level, bd_err *e) {
   if (en->state == 2) return 0;
   if (en->state == 1)
     return bd_err_set(e, en->file, en->line, "parameter '%s' depends on itself", en->name);
-  if (depth > BD_PARAM_MAX_DEPTH)
+  if (links > BD_PARAM_MAX_DEPTH)
     return bd_err_set(e, en->file, en->line,
                       "parameter '%s': parameters nested too deeply (a chain of more than %d "
                       "parameters defined through each other)",
@@ -220,15 +230,15 @@ static int entry_eval_d(sentry *en, int depth, bd_err *e) {
       return bd_err_set(e, en->file, en->line, "%s: ref to unknown parameter '%s'", what,
                         en->ref);
     }
-    rc = entry_eval_d(t, depth + 1, e);
+    rc = entry_eval_d(t, links + 1, level + 1, e);
     if (rc == 0) rc = bd_vec_copy(&en->num, &t->num);
     if (rc == 0 && t->has_unit) {
       en->has_unit = 1;
       en->u = t->u;
     }
   } else {
-    rc = eval_numeric_d(en->eval, en->value, en->unit, en->file, en->line, what, &en->num, depth,
-                        e);
+    rc = eval_numeric_d(en->eval, en->value, en->unit, en->file, en->line, what, &en->num, links,
+                        level, e);
     if (rc == 0 && en->unit && bd_unit_parse(en->unit, &en->u) == 0) en->has_unit = 1;
   }
   en->state = rc ? 0 : 2;

@@ -10,18 +10,19 @@
 
 #include "bd_units.h"
 
-#define EXPR_MAX_DEPTH 64
 #define EXPR_MAX_ELEMS 10000000
 
 typedef struct eparse {
   const char *text;
   const char *p;
   bd_expr_resolver res;
+  bd_expr_resolver_at res_at; /* instead of res: told the nesting depth */
   void *ctx;
   char *msg;
   size_t n;
   int failed;
-  int depth;
+  int depth;       /* this expression's nesting */
+  int base;        /* nesting of the evaluations around this one (bd_expr_eval_at) */
   int in_brackets; /* > 0 inside [ ], where "1 -2" separates elements */
 } eparse;
 
@@ -74,6 +75,22 @@ static int scalar(eparse *s, bd_vec *v, double x) {
   if (vec_alloc(s, v, 1)) return -1;
   v->v[0] = x;
   return 0;
+}
+
+/* Enter one more level of nesting; -1 (failed) past either limit. Callers leave with
+ * s->depth-- on success. */
+static int nest(eparse *s) {
+  if (++s->depth > BD_EXPR_MAX_DEPTH) return fail(s, "expression nested too deeply");
+  if (s->base + s->depth > BD_EXPR_MAX_TOTAL_DEPTH)
+    return fail(s, "expression nested too deeply (with the expressions of the parameters it "
+                "uses, more than %d levels)", BD_EXPR_MAX_TOTAL_DEPTH);
+  return 0;
+}
+
+/* The resolver's value of name (the message in m on failure). */
+static int resolve(eparse *s, const char *name, bd_vec *out, char *m, size_t n) {
+  if (s->res_at) return s->res_at(s->ctx, name, s->base + s->depth, out, m, n);
+  return s->res(s->ctx, name, out, m, n);
 }
 
 static void ws(eparse *s) {
@@ -155,6 +172,37 @@ static int parse_args(eparse *s, bd_vec *args, int max, int *nargs) {
   return 0;
 }
 
+/* name(a[0]): index a parameter, 1-based like MATLAB: v(2), v([1 3]) (in its own frame: the
+ * recursion through call() should not carry its buffer). */
+static __attribute__((noinline)) int index_param(eparse *s, const char *name, const bd_vec *a,
+                                                 int na, bd_vec *out) {
+  bd_vec base = {0};
+  char m[512];
+  m[0] = '\0';
+  if (resolve(s, name, &base, m, sizeof m)) return fail(s, "unknown function '%s'", name);
+  if (na != 1) {
+    bd_vec_free(&base);
+    return fail(s, "index %s(...) with one vector of indices", name);
+  }
+  if (vec_alloc(s, out, a[0].n)) {
+    bd_vec_free(&base);
+    return -1;
+  }
+  int rc = 0;
+  for (int i = 0; i < a[0].n; i++) {
+    double ix = a[0].v[i];
+    if (ix != floor(ix) || ix < 1 || ix > base.n) {
+      fail(s, "index %g of '%s' is out of range 1..%d", ix, name, base.n);
+      bd_vec_free(out);
+      rc = -1;
+      break;
+    }
+    out->v[i] = base.v[(int)ix - 1];
+  }
+  bd_vec_free(&base);
+  return rc;
+}
+
 static int call(eparse *s, const char *name, bd_vec *out) {
   bd_vec a[3] = {{0}, {0}, {0}};
   int na = 0, rc = -1;
@@ -229,36 +277,8 @@ static int call(eparse *s, const char *name, bd_vec *out) {
     else
       r = a[0].n;
     rc = scalar(s, out, r);
-  } else if (s->res) {
-    /* not a function: index a parameter, 1-based like MATLAB: v(2), v([1 3]) */
-    bd_vec base = {0};
-    char m[512];
-    m[0] = '\0';
-    if (s->res(s->ctx, name, &base, m, sizeof m)) {
-      fail(s, "unknown function '%s'", name);
-      goto done;
-    }
-    if (na != 1) {
-      bd_vec_free(&base);
-      fail(s, "index %s(...) with one vector of indices", name);
-      goto done;
-    }
-    if (vec_alloc(s, out, a[0].n)) {
-      bd_vec_free(&base);
-      goto done;
-    }
-    rc = 0;
-    for (int i = 0; i < a[0].n; i++) {
-      double ix = a[0].v[i];
-      if (ix != floor(ix) || ix < 1 || ix > base.n) {
-        fail(s, "index %g of '%s' is out of range 1..%d", ix, name, base.n);
-        bd_vec_free(out);
-        rc = -1;
-        break;
-      }
-      out->v[i] = base.v[(int)ix - 1];
-    }
-    bd_vec_free(&base);
+  } else if (s->res || s->res_at) {
+    rc = index_param(s, name, a, na, out);
   } else {
     fail(s, "unknown function '%s'", name);
   }
@@ -336,9 +356,47 @@ err:
   return -1;
 }
 
+/* A number with an optional unit suffix "100[lb]" (in its own frame: the recursion through
+ * parse_primary should not carry its buffer). */
+static __attribute__((noinline)) int parse_number(eparse *s, bd_vec *out) {
+  char *end;
+  double x = strtod(s->p, &end);
+  s->p = end;
+  if (*s->p == '[') { /* unit suffix */
+    const char *close = strchr(s->p, ']');
+    if (!close) return fail(s, "missing ']' after unit");
+    char ubuf[128];
+    size_t ul = (size_t)(close - s->p - 1);
+    if (ul >= sizeof ubuf) return fail(s, "unit too long");
+    memcpy(ubuf, s->p + 1, ul);
+    ubuf[ul] = '\0';
+    bd_unit u;
+    int urc = bd_unit_parse(ubuf, &u);
+    if (urc == BD_UNIT_TOO_DEEP) return fail(s, "unit nested too deeply");
+    if (urc) return fail(s, "unknown unit '%s'", ubuf);
+    x = bd_unit_to_si(&u, x);
+    s->p = close + 1;
+  }
+  return scalar(s, out, x);
+}
+
+/* A name that is not a function: a constant or the resolver's (whose message, on failure, is
+ * the evaluation's). */
+static __attribute__((noinline)) int parse_value_name(eparse *s, const char *name, bd_vec *out) {
+  if (!strcmp(name, "pi")) return scalar(s, out, 3.14159265358979323846);
+  if (!strcmp(name, "e")) return scalar(s, out, 2.71828182845904523536);
+  if (!strcmp(name, "inf") || !strcmp(name, "Inf")) return scalar(s, out, INFINITY);
+  if (!s->res && !s->res_at) return fail(s, "unknown name '%s'", name);
+  if (s->msg && s->n) s->msg[0] = '\0';
+  if (resolve(s, name, out, s->msg, s->n) == 0) return 0;
+  /* the resolver's message is complete; do not append a column */
+  s->failed = 1;
+  return -1;
+}
+
 static int parse_primary(eparse *s, bd_vec *out) {
   ws(s);
-  if (++s->depth > EXPR_MAX_DEPTH) return fail(s, "expression nested too deeply");
+  if (nest(s)) return -1;
   int rc = -1;
   const char *c = s->p;
   if (*c == '(') {
@@ -359,25 +417,7 @@ static int parse_primary(eparse *s, bd_vec *out) {
   } else if (*c == '[') {
     rc = parse_brackets(s, out);
   } else if (isdigit((unsigned char)*c) || (*c == '.' && isdigit((unsigned char)c[1]))) {
-    char *end;
-    double x = strtod(c, &end);
-    s->p = end;
-    if (*s->p == '[') { /* unit suffix */
-      const char *close = strchr(s->p, ']');
-      if (!close) return fail(s, "missing ']' after unit");
-      char ubuf[128];
-      size_t ul = (size_t)(close - s->p - 1);
-      if (ul >= sizeof ubuf) return fail(s, "unit too long");
-      memcpy(ubuf, s->p + 1, ul);
-      ubuf[ul] = '\0';
-      bd_unit u;
-      int urc = bd_unit_parse(ubuf, &u);
-      if (urc == BD_UNIT_TOO_DEEP) return fail(s, "unit nested too deeply");
-      if (urc) return fail(s, "unknown unit '%s'", ubuf);
-      x = bd_unit_to_si(&u, x);
-      s->p = close + 1;
-    }
-    rc = scalar(s, out, x);
+    rc = parse_number(s, out);
   } else if (isalpha((unsigned char)*c) || *c == '_') {
     char name[128];
     size_t k = 0;
@@ -390,25 +430,8 @@ static int parse_primary(eparse *s, bd_vec *out) {
     if (*s->p == '(') {
       s->p++;
       rc = call(s, name, out);
-    } else if (!strcmp(name, "pi")) {
-      rc = scalar(s, out, 3.14159265358979323846);
-    } else if (!strcmp(name, "e")) {
-      rc = scalar(s, out, 2.71828182845904523536);
-    } else if (!strcmp(name, "inf") || !strcmp(name, "Inf")) {
-      rc = scalar(s, out, INFINITY);
-    } else if (!s->res) {
-      rc = fail(s, "unknown name '%s'", name);
     } else {
-      char m[512];
-      m[0] = '\0';
-      if (s->res(s->ctx, name, out, m, sizeof m) == 0) {
-        rc = 0;
-      } else {
-        /* the resolver's message is complete; do not append a column */
-        s->failed = 1;
-        snprintf(s->msg, s->n, "%s", m);
-        rc = -1;
-      }
+      rc = parse_value_name(s, name, out);
     }
   } else if (!*c) {
     rc = fail(s, "unexpected end of expression");
@@ -431,9 +454,9 @@ static int parse_power(eparse *s, bd_vec *out) {
     s->p++;
     bd_vec b;
     /* right-associative: a chain "1^1^1..." recurses once per '^' */
-    if (++s->depth > EXPR_MAX_DEPTH) {
+    if (nest(s)) {
       bd_vec_free(out);
-      return fail(s, "expression nested too deeply");
+      return -1;
     }
     int brc = parse_unary(s, &b);
     s->depth--;
@@ -455,7 +478,7 @@ static int parse_unary(eparse *s, bd_vec *out) {
   ws(s);
   if (*s->p == '-' || *s->p == '+') {
     char op = *s->p++;
-    if (++s->depth > EXPR_MAX_DEPTH) return fail(s, "expression nested too deeply");
+    if (nest(s)) return -1;
     int rc = parse_unary(s, out);
     s->depth--;
     if (rc) return -1;
@@ -513,18 +536,31 @@ static int parse_expr(eparse *s, bd_vec *out) {
   }
 }
 
-int bd_expr_eval(const char *text, bd_expr_resolver res, void *ctx, bd_vec *out, char *msg,
-                 size_t n) {
-  eparse s = {text, text, res, ctx, msg, n, 0, 0, 0};
+static int eval(eparse *s, bd_vec *out) {
   out->v = NULL;
   out->n = 0;
   out->rows = 1;
-  if (msg && n) msg[0] = '\0';
-  if (parse_expr(&s, out)) return -1;
-  ws(&s);
-  if (*s.p) {
+  if (s->msg && s->n) s->msg[0] = '\0';
+  if (s->base >= BD_EXPR_MAX_TOTAL_DEPTH)
+    return fail(s, "expression nested too deeply (with the expressions of the parameters it "
+                "uses, more than %d levels)", BD_EXPR_MAX_TOTAL_DEPTH);
+  if (parse_expr(s, out)) return -1;
+  ws(s);
+  if (*s->p) {
     bd_vec_free(out);
-    return fail(&s, "unexpected '%c'", *s.p);
+    return fail(s, "unexpected '%c'", *s->p);
   }
   return 0;
+}
+
+int bd_expr_eval(const char *text, bd_expr_resolver res, void *ctx, bd_vec *out, char *msg,
+                 size_t n) {
+  eparse s = {text, text, res, NULL, ctx, msg, n, 0, 0, 0, 0};
+  return eval(&s, out);
+}
+
+int bd_expr_eval_at(const char *text, int depth, bd_expr_resolver_at res, void *ctx, bd_vec *out,
+                    char *msg, size_t n) {
+  eparse s = {text, text, NULL, res, ctx, msg, n, 0, 0, depth < 0 ? 0 : depth, 0};
+  return eval(&s, out);
 }

@@ -18,6 +18,13 @@ int bd_vec_copy(bd_vec *dst, const bd_vec *src);
  * owns), or -1 with a message in msg (size n). */
 typedef int (*bd_expr_resolver)(void *ctx, const char *name, bd_vec *out, char *msg, size_t n);
 
+/* Nesting limits, which bound the evaluator's recursion (and so its stack): one expression
+ * nests at most BD_EXPR_MAX_DEPTH levels (parentheses, brackets, calls, signs, '^' chains);
+ * with the evaluations a resolver starts for the names it uses (bd_expr_eval_at), at most
+ * BD_EXPR_MAX_TOTAL_DEPTH levels in all. */
+#define BD_EXPR_MAX_DEPTH 64
+#define BD_EXPR_MAX_TOTAL_DEPTH 1024
+
 /* Evaluate text. Grammar: + - * / ^, unary minus, parentheses, numbers with an optional unit
  * suffix "100[lb]" (converted to SI), names (resolved by the callback), constants pi and e,
  * functions (sqrt exp log log10 sin cos tan asin acos atan atan2 abs floor ceil round min max
@@ -25,5 +32,16 @@ typedef int (*bd_expr_resolver)(void *ctx, const char *name, bd_vec *out, char *
  * Operators apply elementwise; a scalar broadcasts. Returns 0, or -1 with msg set. */
 int bd_expr_eval(const char *text, bd_expr_resolver res, void *ctx, bd_vec *out, char *msg,
                  size_t n);
+
+/* A resolver told the nesting depth at the name (of the evaluation it was called from, and of
+ * those around it): it passes that depth (plus what its own recursion adds) to the
+ * bd_expr_eval_at that evaluates the name's definition. */
+typedef int (*bd_expr_resolver_at)(void *ctx, const char *name, int depth, bd_vec *out,
+                                   char *msg, size_t n);
+
+/* As bd_expr_eval, inside evaluations already depth levels deep: fails with "nested too
+ * deeply" once depth plus this expression's nesting passes BD_EXPR_MAX_TOTAL_DEPTH. */
+int bd_expr_eval_at(const char *text, int depth, bd_expr_resolver_at res, void *ctx, bd_vec *out,
+                    char *msg, size_t n);
 
 #endif

@@ -75,6 +75,30 @@ awk 'BEGIN { n = 200; print "<diagram name=\"x\" format=\"1\">"
   print "</diagram>" }' >"$tmp/chain_ok.xml"
 (ulimit -s 1024 2>/dev/null; "$ALPHASIM" check -q "$tmp/chain_ok.xml") >"$tmp/out" 2>&1 \
   && ok "a chain of 200 parameters loads on a 1 MB stack" || fail "chain of 200: $(cat "$tmp/out")"
+# the expressions along a chain are bounded in all: 250 links of 60 parentheses each (15,000
+# levels) overflowed the stack; the limit (1,024 levels) is reached at the 17th link
+awk 'BEGIN { n = 250; o = ""; c = ""; for (k = 0; k < 60; k++) { o = o "("; c = c ")" }
+  print "<!-- expect: :19: expression nested too deeply (with the expressions of the parameters -->"
+  print "<diagram name=\"x\" format=\"1\">"
+  for (i = 0; i < n; i++) print "  <param name=\"p" i "\" value=\"" o "p" i + 1 c "\"/>"
+  print "  <param name=\"p" n "\" value=\"1\"/>"
+  print "  <block name=\"c\" type=\"constant\"><param name=\"value\" value=\"p0\"/></block>"
+  print "</diagram>" }' >"$tmp/chain_nested.xml"
+error_case "$tmp/chain_nested.xml"
+# within the limits, the deepest evaluations fit a 1 MB stack: 250 links of 'sqrt([p])' (4
+# levels each, 1,000 in all) and 15 links of 31 'sqrt([' (63 levels each)
+for spec in "250 1" "15 31"; do
+  set -- $spec
+  awk -v n=$1 -v d=$2 'BEGIN { o = ""; c = ""; for (k = 0; k < d; k++) { o = o "sqrt(["; c = c "])" }
+    print "<diagram name=\"x\" format=\"1\">"
+    for (i = 0; i < n; i++) print "  <param name=\"p" i "\" value=\"" o "p" i + 1 c "\"/>"
+    print "  <param name=\"p" n "\" value=\"1\"/>"
+    print "  <block name=\"c\" type=\"constant\"><param name=\"value\" value=\"p0\"/></block>"
+    print "</diagram>" }' >"$tmp/deep_ok.xml"
+  (ulimit -s 1024 2>/dev/null; "$ALPHASIM" check -q "$tmp/deep_ok.xml") >"$tmp/out" 2>&1 \
+    && ok "$1 links of $2 nested calls load on a 1 MB stack" \
+    || fail "$1 links of $2 nested calls: $(head -c 300 "$tmp/out")"
+done
 # a string parameter reached through a long chain of refs
 awk 'BEGIN { n = 300; print "<!-- expect: :" 3 + 257 ": parameters nested too deeply -->"
   print "<diagram name=\"x\" format=\"1\">"

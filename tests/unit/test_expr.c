@@ -22,6 +22,19 @@ static int lookup(void *ctx, const char *name, bd_vec *out, char *msg, size_t n)
   return -1;
 }
 
+/* A resolver whose name 'again' is defined through itself, one level deeper each time (as a
+ * parameter defined through parameters): only the total depth limit ends the recursion. */
+static int lookup_at(void *ctx, const char *name, int depth, bd_vec *out, char *msg, size_t n) {
+  int *calls = ctx;
+  ++*calls;
+  if (strcmp(name, "again")) {
+    snprintf(msg, n, "unknown parameter '%s'", name);
+    return -1;
+  }
+  if (bd_expr_eval_at("(1 + again)", depth + 1, lookup_at, ctx, out, msg, n) == 0) return 0;
+  return -1;
+}
+
 static double ev(const char *s) {
   bd_vec v;
   char msg[256];
@@ -110,5 +123,17 @@ int main(void) {
   }
   CHECK_HAS(err("1[((((((((((((((((((((((((((((((((((m))))))))))))))))))))))))))))))))))]"),
             "unit nested too deeply");
+  {
+    int calls = 0;
+    bd_vec r;
+    char msg[512];
+    CHECK(bd_expr_eval_at("again", 0, lookup_at, &calls, &r, msg, sizeof msg) == -1);
+    CHECK_HAS(msg, "more than 1024 levels");
+    CHECK(calls > 300 && calls <= BD_EXPR_MAX_TOTAL_DEPTH / 3 + 1); /* 3 levels per call */
+    CHECK(bd_expr_eval_at("1", BD_EXPR_MAX_TOTAL_DEPTH, lookup_at, &calls, &r, msg, sizeof msg) == -1);
+    CHECK(bd_expr_eval_at("2*3", BD_EXPR_MAX_TOTAL_DEPTH - 2, lookup_at, &calls, &r, msg, sizeof msg) == 0 &&
+          r.n == 1 && r.v[0] == 6);
+    bd_vec_free(&r);
+  }
   return tl_done("test_expr");
 }
