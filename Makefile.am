@@ -21,6 +21,8 @@ libalphasim_a_SOURCES = \
 	src/bd/bd_units.h \
 	src/bd/bd_expr.c \
 	src/bd/bd_expr.h \
+	src/bd/bd_hash.c \
+	src/bd/bd_hash.h \
 	src/bd/bd_csv.c \
 	src/bd/bd_csv.h \
 	src/bd/bd_compare.c \
@@ -193,6 +195,7 @@ AM_TESTS_ENVIRONMENT = ALPHASIM=$(abs_builddir)/alphasim; top_srcdir=$(abs_top_s
 unit_tests =
 unit_tests += tests/unit/test_units
 unit_tests += tests/unit/test_expr
+unit_tests += tests/unit/test_hash
 unit_tests += tests/unit/test_csv
 unit_tests += tests/unit/test_solver
 unit_tests += tests/unit/test_netlist
@@ -224,6 +227,7 @@ unit_tests += tests/unit/test_ports
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
+tests_unit_test_hash_SOURCES = tests/unit/test_hash.c tests/unit/testlib.h
 tests_unit_test_csv_SOURCES = tests/unit/test_csv.c tests/unit/testlib.h
 tests_unit_test_examples_SOURCES = tests/unit/test_examples.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_netlist_SOURCES = tests/unit/test_netlist.c tests/unit/testlib.h tests/unit/testsim.h
@@ -264,10 +268,12 @@ error_tests = \
 	tests/errors/breakpoints_not_increasing.xml \
 	tests/errors/csv_time_not_increasing.xml \
 	tests/errors/dtd_entity.xml \
+	tests/errors/dtd_hidden_in_pi.xml \
 	tests/errors/effect_energy_without_input.xml \
 	tests/errors/effect_filter_below_step.xml \
 	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
+	tests/errors/expr_power_too_deep.xml \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
 	tests/errors/inport_default_unparsable.xml \
@@ -280,6 +286,7 @@ error_tests = \
 	tests/errors/ragged_csv.xml \
 	tests/errors/recursive_subsystem.xml \
 	tests/errors/schema_text_in_block.xml \
+	tests/errors/step_budget.xml \
 	tests/errors/table_incomplete_grid.xml \
 	tests/errors/table_nan_csv.xml \
 	tests/errors/table_nan_xml.xml \
@@ -289,6 +296,7 @@ error_tests = \
 	tests/errors/unknown_element.xml \
 	tests/errors/unknown_param.xml \
 	tests/errors/unknown_port.xml \
+	tests/errors/unit_too_deep.xml \
 	tests/errors/unparsable_expression.xml \
 	tests/errors/width_mismatch.xml \
 	tests/errors/wrong_unit_dimension.xml
@@ -305,6 +313,7 @@ script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
+script_tests += tests/scripts/test_limits.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
