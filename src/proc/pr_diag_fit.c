@@ -26,7 +26,7 @@
 #define DG_MIN_FUEL 0.5
 #define DG_BIG_SHARE 0.3
 /* ... and its amplitude is at least DG_MIN_AMP times the parameter's meaningful step
- * (pr_effect.c: cold start 4 % at the start, 40 W, 20 kg, 0.1 % grade, 10 rpm, ...). */
+ * (pr_effect.c: cold start 4 % at the start, 40 W, 20 kg, 0.04 % grade, 10 rpm, ...). */
 #define DG_MIN_AMP 2.0
 /* Consistency: the effect's amplitude fitted on each third of the samples (thirds holding at
  * least DG_SEG_MIN of its signature) must agree with the whole's within the noise (chi-square
@@ -39,14 +39,14 @@
 #define DG_CLOSE 0.7
 /* Candidates re-simulated for a close call (the best by the quick model's criterion), their
  * traces learnt as the model before was. */
-#define DG_CLOSE_N 3
+#define DG_CLOSE_N 4
 /* A load effect's amplitude is corrected after re-simulation when the fuel it changes
  * differs from the calibration's by more than this fraction. */
 #define DG_AMP_TOL 0.1
 /* Candidates calibrated per round (ranked by the linear fit of their probes): at most DG_TOP,
  * those within DG_TOP_FRAC of the best's linear fit and able to pass the criterion if their
  * calibration explained DG_CAL_GAIN times what the probe's linear fit does. */
-#define DG_TOP 3
+#define DG_TOP 4
 #define DG_TOP_FRAC 0.3
 #define DG_CAL_GAIN 3.0
 /* Calibration: GSL trust-region Levenberg-Marquardt, at most this many iterations. */

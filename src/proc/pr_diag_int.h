@@ -47,7 +47,8 @@ typedef struct dg_file {
   int warm;                    /* first run starts warm */
   char *cycle[PR_MEAS_MAX_RUN];/* each run's driver trace as a cycle CSV (temporary): learnt
                                   so that the model drives the measured speed */
-  char *plain[PR_MEAS_MAX_RUN];/* the measured speed itself as a cycle CSV (temporary) */
+  char *plain[PR_MEAS_MAX_RUN];/* the measured speed itself (or the nominal cycle: nominal) as
+                                  a cycle CSV (temporary) */
   double lag_s, win_s;         /* measurement chain: fuel read win_s averaged, lag_s late */
   double *u[PR_MEAS_MAX_RUN];  /* each run's driver trace at the knots tk (m/s) */
   double *tk[PR_MEAS_MAX_RUN]; /* its knots: the run's sample times from its start, s */
@@ -57,8 +58,8 @@ typedef struct dg_file {
                                   measured speed outside it), NULL if none */
   double *u0[PR_MEAS_MAX_RUN]; /* where learning starts: vm, or unom when the model's driver
                                   on it drives the measured speed more closely */
-  int nominal[PR_MEAS_MAX_RUN];/* 1: u0 is unom; the run's load probes then run on the learnt
-                                  trace, not the measured speed (dg_job.plain) */
+  int nominal[PR_MEAS_MAX_RUN];/* 1: u0 is unom, and the run's plain trace (load probes,
+                                  dg_job.plain) the nominal cycle, not the measured speed */
   double urms[PR_MEAS_MAX_RUN];/* speed error of ubest, m/s RMS */
   long nu[PR_MEAS_MAX_RUN];
   long *ai;                    /* analysis samples (indices into m), in phases, time order */
@@ -81,8 +82,9 @@ typedef struct dg_job {
   int nwatch;                  /* probe outputs watched */
   char watch[PR_MAX_WATCH][64];
   int keep;                    /* keep the raw run (for the chain estimate, pictures) */
-  int plain;                   /* follow the measured speed itself, not the learnt trace (runs
-                                  learnt from a nominal cycle always follow their trace) */
+  int plain;                   /* follow the trace the test's driver followed (the measured
+                                  speed, or a nominal cycle: dg_file.nominal), not the learnt
+                                  one */
   /* results */
   double *sim;                 /* fuel on the run's samples i0..i1, g/s */
   double *probe[PR_MAX_WATCH]; /* fuel x probe output on the same grid, g/s */

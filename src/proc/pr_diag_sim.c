@@ -22,8 +22,9 @@ static const char *base_name(const char *p) {
   return s ? s + 1 : p;
 }
 
-/* Write run r of file f's driver trace (f->u), or with plain the measured speed (f->vm), as
- * a cycle CSV. */
+/* Write run r of file f's driver trace (f->u), or with plain the trace its test's driver
+ * followed as far as it is known (the measured speed f->vm, or the nominal cycle f->unom for
+ * a run learnt from it), as a cycle CSV. */
 static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
   char path[4200];
   snprintf(path, sizeof path, "%s/f%d_run%d%s.csv", D->tmpdir, (int)(f - D->f), r + 1,
@@ -31,8 +32,9 @@ static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
   FILE *o = fopen(path, "w");
   if (!o) return bd_err_set(e, path, 0, "cannot write the trace: %s", strerror(errno));
   fprintf(o, "# %s for %s, run %d (file time %.3f s at t = 0)\ntime[s],speed[m/s]\n",
-          plain ? "measured speed" : "driver trace", f->m.path, r + 1, f->m.run[r].t0);
-  const double *y = plain ? f->vm[r] : f->u[r];
+          !plain ? "driver trace" : f->nominal[r] ? "nominal cycle" : "measured speed", f->m.path,
+          r + 1, f->m.run[r].t0);
+  const double *y = !plain ? f->u[r] : f->nominal[r] ? f->unom[r] : f->vm[r];
   for (long k = 0; k < f->nu[r]; k++) fprintf(o, "%.9g,%.9g\n", f->tk[r][k], y[k]);
   if (fclose(o) != 0) return bd_err_set(e, path, 0, "cannot write the trace");
   char **dst = plain ? &f->plain[r] : &f->cycle[r];
@@ -447,8 +449,7 @@ static void job_exec(dg_job *j) {
   pr_vehicle v = {D->o.vehicle, D->o.registry, set, ns, NULL, j->text, j->len};
   v.max_steps = D->o.max_steps;
   const double stop = run->t1 - run->t0;
-  const int plain = j->plain && !f->nominal[j->run];
-  pr_model *pm = pr_model_load(&v, plain ? f->plain[j->run] : f->cycle[j->run], stop,
+  pr_model *pm = pr_model_load(&v, j->plain ? f->plain[j->run] : f->cycle[j->run], stop,
                                &j->err);
   if (!pm) {
     j->rc = -1;
@@ -739,6 +740,7 @@ int dg_choose_start(pr_diag *D, int validation, const char *text, size_t len, bd
     f->nominal[r] = rn < rm;
     const double *u0 = f->nominal[r] ? f->unom[r] : f->vm[r];
     memcpy(f->u0[r], u0, sizeof(double) * (size_t)f->nu[r]);
+    if (f->nominal[r] && write_cycle(D, f, r, 1, e)) goto done;
     if (D->o.verbose)
       fprintf(stderr,
               "diagnose: %s run %d: the model on the nominal %s drives %.3f mph RMS off the "

@@ -56,7 +56,9 @@ const pr_effect pr_effects[] = {
      1, {{"150 kg", {150}, 0, B(0), NULL, -1, -1, -1}}},
     {"road_grade", PR_FX_LOAD, "a constant extra road force (a grade, or a road-load A offset)",
      0, {{0}}, 1, {{"grade", "grade"}}, 0,
-     1, {{"grade", "%", 0.01, 0.0005}},
+     /* step 0.02 %: about 0.3-0.5 % of the fuel of the EPA cycles on the Camry (a 0.1 % grade
+        moves the HWFET's by 2.6 %, the UDDS's by 1.5 %) */
+     1, {{"grade", "%", 0.01, 0.0002}},
      1, {{"0.5 %", {0.005}, 0, B(0), NULL, -1, -1, -1}}},
     {"spin_loss", PR_FX_LOAD, "extra drag in the transmission, growing with its input speed",
      1, {{"w", "w_turbine"}}, 1, {{"T", "T_drag"}}, 0,
@@ -69,7 +71,11 @@ const pr_effect pr_effects[] = {
     {"tire_slip", PR_FX_LOAD, "more tire (or roll) slip than the model's force-slip curve",
      0, {{0}}, 1, {{"gain", "slip_gain"}}, 0,
      1, {{"gain", "", 1, 0.1}},
-     1, {{"slip x 2", {1}, 0, B(0), NULL, -1, -1, -1}}},
+     /* two probes: the fuel grows faster than the gain (the equivalent mass has (1 + slip)^2
+        in it, the engine turns faster through the whole acceleration), so one probe's linear
+        fit undersells a large slip */
+     2, {{"slip x 2", {1}, 0, B(0), NULL, -1, -1, -1},
+         {"slip x 5", {4}, 0, B(0), NULL, -1, -1, -1}}},
     {"neutral_idle", PR_FX_LOAD, "the converter is decoupled (neutral) at stops",
      2, {{"v", "v"}, {"brake", "brake"}}, 1, {{"open", "tc_open"}}, 0,
      2, {{"fraction", "", 1, 0.05}, {"delay", "s", 1, 0.3}},

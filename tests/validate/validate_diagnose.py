@@ -102,7 +102,7 @@ def draw_effect(ctx, name, cycle, rnd, seed, chain, tmp):
         pct = ctx.synth(tmp, cycle, [(name, params)], chain, seed)
         return params, pct, target
     pct = 0
-    for _ in range(3):
+    for _ in range(5):
         params[spec["amp"]] = "%.6g" % a
         pct = ctx.synth(tmp, cycle, [(name, params)], chain, seed)
         if 1.5 <= abs(pct) <= 6.0:
@@ -111,7 +111,7 @@ def draw_effect(ctx, name, cycle, rnd, seed, chain, tmp):
             a *= 4
         else:
             a *= target / abs(pct)
-        a = max(-spec["hi"], min(spec["hi"], a)) if spec.get("signed") else max(spec["lo"], min(spec["hi"], a))
+        a = max(spec["lo"], min(spec["hi"], a))
     return params, pct, target
 
 
