@@ -195,17 +195,35 @@ typedef struct cand {
   char why[160];
 } cand;
 
+/* A decay energy must show within the test too: its engine work is estimated as the
+ * measured fuel times the certification fuel's net heating value (18344 BTU/lbm = 42.67 MJ/kg,
+ * data/fuels.csv tier2_cert) times DG_WORK_EFF, an upper figure of a gasoline engine's mean
+ * brake efficiency over a cycle (assumption: the default Camry's is 25.5 % over the FTP, 32.4 %
+ * over the HWFET and 31.7 % over the US06, `alphasim test`), so that the cap errs towards
+ * slower warm-ups. */
+#define DG_LHV_J_PER_KG 42.67e6
+#define DG_WORK_EFF 0.35
+
 static int bounds(const pr_diag *D, const pr_effect *fx, double *lo, double *hi, bd_err *e) {
-  double first = 0; /* the longest first run of the calibration tests, s */
+  double first = 0, work = 0; /* the longest first run of the calibration tests, s; its work, J */
   for (int k = 0; k < D->nf; k++)
     if (!D->f[k].validation && D->f[k].m.nrun > 0) {
-      const double d = D->f[k].m.run[0].t1 - D->f[k].m.run[0].t0;
-      if (d > first) first = d;
+      const pr_meas *m = &D->f[k].m;
+      const double d = m->run[0].t1 - m->run[0].t0;
+      if (d > first) {
+        first = d;
+        double fuel = 0; /* kg, trapezoid over the run's samples */
+        for (long i = m->run[0].i0 + 1; i <= m->run[0].i1; i++)
+          fuel += 0.5 * (m->fuel[i] + m->fuel[i - 1]) * (m->t[i] - m->t[i - 1]);
+        work = fuel * DG_LHV_J_PER_KG * DG_WORK_EFF;
+      }
     }
   for (int p = 0; p < fx->nparam; p++) {
     if (pr_effect_bounds(D->o.registry, fx, p, &lo[p], &hi[p], e)) return -1;
-    if (fx->param[p].in_test && first > 0 && hi[p] > 0.5 * first)
-      hi[p] = lo[p] < 0.5 * first ? 0.5 * first : hi[p];
+    const double cap = fx->param[p].in_test == 1 ? 0.5 * first
+                       : fx->param[p].in_test == 2 ? 0.5 * work
+                                                   : 0;
+    if (cap > 0 && hi[p] > cap) hi[p] = lo[p] < cap ? cap : hi[p];
   }
   return 0;
 }

@@ -23,7 +23,7 @@ const pr_effect pr_effects[] = {
         paper's Table 6 bag ratios give about 350 s), and tau at most half the test, so the
         warm-up cannot pose as a constant multiplier over a short test */
      5, {{"gain", "", 1, 0.02}, {"tau", "s", 1, 10, 20, 900, 1}, {"gain_cat", "", 1, 0.1},
-         {"tau_cat", "s", 1, 2}, {"E_warm", "MJ", 1e6, 0.3e6, 2e5, 15e6}},
+         {"tau_cat", "s", 1, 2}, {"E_warm", "MJ", 1e6, 0.3e6, 2e5, 15e6, 2}},
      5, {{"time, tau 60 s", {0.3, 60, 0, 20, 5e6}, 0, B(0) | B(1), NULL, 1, -1, -1},
          {"time, tau 250 s", {0.3, 250, 0, 20, 5e6}, 0, B(0) | B(1), NULL, 1, -1, -1},
          {"time, tau 800 s", {0.3, 800, 0, 20, 5e6}, 0, B(0) | B(1), NULL, 1, -1, -1},

@@ -23,8 +23,9 @@ typedef struct pr_fx_param {
   double step;        /* SI: a meaningful change (finite differences, search steps) */
   double lo, hi;      /* SI: diagnose's calibration bounds when tighter than the block's range
                          (lo < hi; 0, 0: the block parameter's range) */
-  int in_test;        /* a decay time that must show within the tests: at most half the
-                         longest first run diagnosed */
+  int in_test;        /* 1: a decay time that must show within the tests: at most half the
+                         longest first run diagnosed; 2: a decay energy (engine work): at
+                         most half the work of that run (diagnose estimates it from its fuel) */
 } pr_fx_param;
 
 /* A probe: the parameter values of one shape (SI), the one the linear fit scales, and the

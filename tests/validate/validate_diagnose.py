@@ -160,10 +160,9 @@ def main():
             seed += 1
             chain = chain_draw()
             tmp = os.path.join(ctx.out, "pair_%s_%s.csv" % (e1, e2))
-            p1 = EFFECTS[e1]["shape"](rnd)
-            p1[EFFECTS[e1]["amp"]] = "%.6g" % (EFFECTS[e1]["a0"] * (0.8 if not EFFECTS[e1].get("bounded") else 1))
-            p2 = EFFECTS[e2]["shape"](rnd)
-            p2[EFFECTS[e2]["amp"]] = "%.6g" % EFFECTS[e2]["a0"]
+            # each at a magnitude that alone moves the cycle's fuel by 1.5-6 % (as single ones)
+            p1, _, _ = draw_effect(ctx, e1, cycle, rnd, seed, chain, tmp)
+            p2, _, _ = draw_effect(ctx, e2, cycle, rnd, seed, chain, tmp)
             pct = ctx.synth(tmp, cycle, [(e1, p1), (e2, p2)], chain, seed)
             d = ctx.diagnose(tmp)
             names = [x["effect"] for x in d["added"]]
