@@ -32,6 +32,10 @@ libalphasim_a_SOURCES = \
 	src/bd/bd_compile.c \
 	src/bd/bd_sim.c \
 	src/bd/bd_log.c \
+	src/bd/bd_out.c \
+	src/bd/bd_out.h \
+	src/bd/bd_tmp.c \
+	src/bd/bd_tmp.h \
 	src/bd/bd_model.c \
 	src/bd/bd_dot.c \
 	src/bd/bd_dot.h \

@@ -73,6 +73,12 @@ int bd_model_set_times(bd_model *m, double start, double stop, bd_err *e);
 
 /* Change the log destination (NULL: no CSV) before a run. */
 int bd_model_set_output(bd_model *m, const char *path, bd_err *e);
+/* The CSV the next run writes (-o, bd_model_set_output or <logging file>), or NULL. */
+const char *bd_model_output(const bd_model *m);
+/* The files the model was read from: its diagram files and the files its blocks' file
+ * parameters name (for outputs that must not overwrite them, bd_out.h). A malloc'd array of n
+ * paths owned by the model (free the array only); NULL when out of memory. */
+const char **bd_model_inputs(const bd_model *m, int *n);
 
 /* Inspection. */
 void bd_model_stats(const bd_model *m, bd_stats *s);

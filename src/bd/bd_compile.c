@@ -625,6 +625,10 @@ static int output_path(bd_model *m, bd_err *e) {
   if (out && m->nlogs > 0) {
     m->output = strdup(out);
     if (!m->output) return bd_err_set(e, NULL, 0, "out of memory");
+    if (!m->opts.output) {
+      m->output_from = m->nl->root->file;
+      m->output_line = m->nl->root->logging_line;
+    }
   }
   return 0;
 }

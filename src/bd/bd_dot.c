@@ -5,13 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <gvc.h>
 
 #include "bd_dot.h"
 #include "bd_model.h"
+#include "bd_out.h"
 
 /* ---- look ---------------------------------------------------------------------------------- */
 
@@ -408,7 +407,8 @@ done:
 
 /* ---- output -------------------------------------------------------------------------------- */
 
-/* Lay out g and write it to f in format fmt (NULL: DOT text before layout). */
+/* Lay out g and write it to f in format fmt (NULL: DOT text before layout). Rendered formats
+ * are made in memory first: Graphviz's own file writer calls exit(1) when a write fails. */
 static int render(Agraph_t *g, const char *fmt, FILE *f, const char *out, bd_err *e) {
   if (!fmt) {
     if (agwrite(g, f) != 0) return bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
@@ -420,9 +420,14 @@ static int render(Agraph_t *g, const char *fmt, FILE *f, const char *out, bd_err
   if (gvLayout(gvc, g, "dot") != 0) {
     rc = bd_err_set(e, out, 0, "Graphviz could not lay out the diagram");
   } else {
-    if (gvRender(gvc, g, fmt, f) != 0)
+    char *data = NULL;
+    unsigned int len = 0;
+    if (gvRenderData(gvc, g, fmt, &data, &len) != 0 || !data)
       rc = bd_err_set(e, out, 0, "Graphviz could not render %s (is its %s plugin installed?)",
                       fmt, fmt);
+    else if (len && fwrite(data, 1, len, f) != len)
+      rc = bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
+    if (data) gvFreeRenderData(data);
     gvFreeLayout(gvc, g);
   }
   gvFreeContext(gvc);
@@ -440,53 +445,21 @@ int bd_dot_write(const bd_model *m, const char *out, const bd_dot_opts *o, bd_er
   for (int bi = 0; bi < m->nblocks; bi++)
     if (!m->blocks[bi].conn) /* a model whose netlist was not completely built */
       return bd_err_set(e, out, 0, "the model is incomplete; nothing to draw");
+  int nin = 0;
+  const char **in = bd_model_inputs(m, &nin);
+  if (!in) return bd_err_set(e, out, 0, "out of memory");
+  const int refused = bd_out_check(out, in, nin, e);
+  free(in);
+  if (refused) return -1;
   Agraph_t *g = draw(m, o, e);
   if (!g) return -1;
   int rc = -1;
-  FILE *f = NULL;
-  char *tmp = NULL;
-  if (asprintf(&tmp, "%s.tmp.XXXXXX", out) < 0) {
-    tmp = NULL;
-    bd_err_set(e, out, 0, "out of memory");
-    goto done;
+  bd_out *w = bd_out_open(out, NULL, 0, e);
+  if (w && !render(g, gv_format(fmt), bd_out_file(w), out, e)) {
+    rc = bd_out_commit(w, e);
+    w = NULL;
   }
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    free(tmp);
-    tmp = NULL;
-    goto done;
-  }
-  mode_t um = umask(0); /* mkstemp makes 0600 files; give the picture the usual permissions */
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0) { /* not fatal */
-  }
-  f = fdopen(fd, "wb");
-  if (!f) {
-    close(fd);
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  if (render(g, gv_format(fmt), f, out, e)) goto done;
-  if (fflush(f) != 0 || ferror(f)) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  int cr = fclose(f);
-  f = NULL;
-  if (cr != 0) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  if (rename(tmp, out) != 0) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  rc = 0;
-done:
-  if (f) fclose(f);
-  if (tmp && rc) unlink(tmp);
-  free(tmp);
+  bd_out_abort(w);
   agclose(g);
   return rc;
 }

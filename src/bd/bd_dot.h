@@ -27,8 +27,9 @@ bd_dot_format bd_dot_format_of(const char *file);
 const char *bd_dot_extensions(void);
 
 /* Draw m (also a partial model from bd_opts.keep_on_error: algebraic-loop members and open
- * inputs are highlighted) into the file out. The file is written atomically: a temporary file in
- * same directory renamed at the end; on any error nothing is left behind. */
+ * inputs are highlighted) into the file out, through bd_out.h: never over a file the model was
+ * read from; a regular file atomically (a temporary beside it renamed at the end, nothing left
+ * behind on error), a device or FIFO in place, "-" to standard output. */
 int bd_dot_write(const bd_model *m, const char *out, const bd_dot_opts *o, bd_err *e);
 
 #endif

@@ -1,53 +1,58 @@
-/* bd_log.c: streaming CSV log writer (time[s] first, units in every header, atomic rename). */
+/* bd_log.c: streaming CSV log writer (time[s] first, units in every header), through bd_out. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "bd_model.h"
+#include "bd_out.h"
 
 struct bd_logw {
-  FILE *f;
-  char *tmp;      /* temporary file, renamed to final on success */
-  char *final;
+  bd_out *out;    /* the CSV (bd_out.h: temporary renamed at commit, or in place) */
+  FILE *f;        /* its stream */
   bd_model *m;
-  char *buf;      /* stdio buffer */
 };
 
 static void put_name(FILE *f, const char *s) {
   for (; *s; s++) fputc(*s == ',' || *s == '"' || *s == '\n' ? '_' : *s, f);
 }
 
+/* A log the diagram names (<logging file>) must stay in the diagram's directory tree: the
+ * loader refused absolute names and '..'; symbolic links are followed here, at the write. */
+static int check_inside(const bd_model *m, bd_err *e) {
+  const char *root = m->output_from;
+  const char *slash = strrchr(root, '/');
+  char *dir = slash ? strndup(root, (size_t)(slash - root) + 1) : strdup(".");
+  if (!dir) return bd_err_set(e, root, m->output_line, "out of memory");
+  const int in = bd_out_inside(m->output, dir);
+  free(dir);
+  if (in == 0)
+    return bd_err_set(e, root, m->output_line, "<logging file>: %s leads outside the diagram's "
+                      "directory (through a symbolic link); a diagram may only write below its "
+                      "own directory (give -o on the command line to write elsewhere)",
+                      m->output);
+  return 0; /* inside, or its directory does not exist (the open says so) */
+}
+
 bd_logw *bd_log_open(bd_model *m, bd_err *e) {
+  if (m->output_from && check_inside(m, e)) return NULL;
   bd_logw *w = calloc(1, sizeof *w);
-  if (!w) {
+  int n = 0;
+  const char **in = bd_model_inputs(m, &n);
+  if (!w || !in) {
+    free(w);
+    free(in);
     bd_err_set(e, m->output, 0, "out of memory");
     return NULL;
   }
   w->m = m;
-  w->final = strdup(m->output);
-  if (asprintf(&w->tmp, "%s.tmp.XXXXXX", m->output) < 0) w->tmp = NULL;
-  if (!w->final || !w->tmp) goto oom;
-  int fd = mkstemp(w->tmp);
-  if (fd < 0) {
-    bd_err_set(e, m->output, 0, "cannot write the log: %s", strerror(errno));
-    free(w->tmp);
-    w->tmp = NULL;
-    goto fail;
+  w->out = bd_out_open(m->output, in, n, e);
+  free(in);
+  if (!w->out) {
+    free(w);
+    return NULL;
   }
-  mode_t um = umask(0); /* mkstemp makes 0600 files; give the log the usual permissions */
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0) { /* not fatal */
-  }
-  w->f = fdopen(fd, "w");
-  if (!w->f) {
-    close(fd);
-    goto oom;
-  }
-  w->buf = malloc(1 << 20);
-  if (w->buf) setvbuf(w->f, w->buf, _IOFBF, 1 << 20);
+  w->f = bd_out_file(w->out);
   fputs("time[s]", w->f);
   for (int i = 0; i < m->nlogs; i++) {
     const bd_logsig *L = &m->logs[i];
@@ -62,14 +67,9 @@ bd_logw *bd_log_open(bd_model *m, bd_err *e) {
   }
   fputc('\n', w->f);
   return w;
-oom:
-  bd_err_set(e, m->output, 0, "out of memory");
-fail:
-  bd_log_close(w, 0, NULL);
-  return NULL;
 }
 
-void bd_log_row(bd_logw *w, double t) {
+int bd_log_row(bd_logw *w, double t, bd_err *e) {
   FILE *f = w->f;
   const bd_model *m = w->m;
   fprintf(f, "%.12g", t);
@@ -78,34 +78,18 @@ void bd_log_row(bd_logw *w, double t) {
     for (int k = 0; k < L->width; k++) fprintf(f, ",%.12g", bd_unit_from_si(&L->unit, L->p[k]));
   }
   fputc('\n', f);
+  if (ferror(f)) /* a full disk: stop now, not at the end of the run */
+    return bd_err_set(e, bd_out_path(w->out), 0, "cannot write: %s", strerror(errno ? errno : EIO));
+  return 0;
 }
 
 int bd_log_close(bd_logw *w, int commit, bd_err *e) {
   if (!w) return 0;
   int rc = 0;
-  if (w->f) {
-    if (fflush(w->f) != 0 || ferror(w->f)) {
-      rc = -1;
-      if (commit) bd_err_set(e, w->final, 0, "writing the log failed: %s", strerror(errno));
-    }
-    if (fclose(w->f) != 0 && rc == 0) {
-      rc = -1;
-      if (commit) bd_err_set(e, w->final, 0, "writing the log failed: %s", strerror(errno));
-    }
-  }
-  if (w->tmp) {
-    if (commit && rc == 0) {
-      if (rename(w->tmp, w->final) != 0) {
-        rc = bd_err_set(e, w->final, 0, "cannot write the log: %s", strerror(errno));
-        unlink(w->tmp);
-      }
-    } else {
-      unlink(w->tmp);
-    }
-  }
-  free(w->buf);
-  free(w->tmp);
-  free(w->final);
+  if (commit)
+    rc = bd_out_commit(w->out, e);
+  else
+    bd_out_abort(w->out);
   free(w);
   return rc;
 }

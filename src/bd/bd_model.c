@@ -1,4 +1,5 @@
 /* bd_model.c: model lifecycle (load, run, free), inspection, and block error helpers. */
+#include <assert.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -78,9 +79,31 @@ int bd_model_set_times(bd_model *m, double start, double stop, bd_err *e) {
 int bd_model_set_output(bd_model *m, const char *path, bd_err *e) {
   free(m->output);
   m->output = NULL;
+  m->output_from = NULL;
   if (!path || m->nlogs == 0) return 0;
   m->output = strdup(path);
   return m->output ? 0 : bd_err_set(e, path, 0, "out of memory");
+}
+
+const char *bd_model_output(const bd_model *m) { return m->output; }
+
+const char **bd_model_inputs(const bd_model *m, int *n) {
+  const int nf = m->nl ? m->nl->nfiles : 0;
+  int cap = nf + 1;
+  for (int i = 0; i < m->nblocks; i++)
+    if (m->blocks[i].type) cap += m->blocks[i].type->n_params;
+  const char **v = malloc(sizeof(char *) * (size_t)cap);
+  if (!v) return NULL;
+  int k = 0;
+  for (int i = 0; i < nf; i++) v[k++] = m->nl->files[i].path;
+  for (int i = 0; i < m->nblocks; i++) {
+    const bd_block *b = &m->blocks[i];
+    for (int p = 0; b->type && b->prm && p < b->type->n_params; p++)
+      if (b->type->params[p].kind == BD_FILE && b->prm[p].s) v[k++] = b->prm[p].s;
+  }
+  assert(k < cap);
+  *n = k;
+  return v;
 }
 
 static void sched_free(bd_sched *s) {

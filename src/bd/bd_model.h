@@ -110,6 +110,9 @@ struct bd_model {
   int nlogs;
   long decimation;
   char *output;                 /* CSV path or NULL */
+  const char *output_from;      /* the diagram whose <logging file> named output (kept inside
+                                   its directory), NULL when the caller chose it */
+  int output_line;              /* the line of that <logging> */
 
   bd_stats stats;
   bd_observer observer;         /* called after each major output pass, or NULL */
@@ -140,7 +143,7 @@ int bd_sim_run(bd_model *m, bd_err *e);
 /* bd_log.c */
 typedef struct bd_logw bd_logw;
 bd_logw *bd_log_open(bd_model *m, bd_err *e);
-void bd_log_row(bd_logw *w, double t);
+int bd_log_row(bd_logw *w, double t, bd_err *e); /* -1 once a write failed */
 int bd_log_close(bd_logw *w, int commit, bd_err *e);
 
 /* Evaluate a solver/logging attribute (an expression over the root parameters). */

@@ -28,6 +28,19 @@ char *bd_path_join(const char *base, const char *rel) {
   return r;
 }
 
+/* A <logging file> a diagram may name: relative, not empty, no ".." component (symbolic links
+ * out of the directory are refused when the log is written, bd_log.c). */
+static int log_file_ok(const char *f) {
+  if (!*f || f[0] == '/') return 0;
+  for (const char *c = f; *c;) {
+    const size_t n = strcspn(c, "/");
+    if (n == 2 && c[0] == '.' && c[1] == '.') return 0;
+    c += n;
+    while (*c == '/') c++;
+  }
+  return 1;
+}
+
 /* ---- safe XML reading --------------------------------------------------------------------- */
 
 typedef struct xml_capture {
@@ -522,8 +535,16 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       d->logging_line = line;
       char *f = attr(n, "file");
       if (f) {
-        d->log_file = bd_path_join(file, f);
+        if (!log_file_ok(f)) {
+          bd_err_set(e, file, line, "<logging file=\"%.60s\">: a diagram may only write below "
+                     "its own directory (a relative name without '..'); give -o on the command "
+                     "line to write elsewhere", f);
+          free(f);
+          return -1;
+        }
+        d->log_file = bd_path_join(file, strcmp(f, "-") ? f : "./-"); /* a file, not stdout */
         free(f);
+        if (!d->log_file) return bd_err_set(e, file, line, "out of memory");
       }
       d->log_decimation = attr(n, "decimation");
     } else {

@@ -183,7 +183,7 @@ int bd_sim_run(bd_model *m, bd_err *e) {
     if (variable) memcpy(m->xd_prev, m->xd, sizeof(double) * (size_t)m->nxd);
     if (pass(&m->sched_major, &c)) goto fail;
     if (lw && k % dec == 0) {
-      bd_log_row(lw, t);
+      if (bd_log_row(lw, t, e)) goto fail;
       rows++;
     }
     if (m->observer && m->observer(m->observer_ctx, t, k)) c.stop = 1;

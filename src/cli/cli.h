@@ -51,4 +51,22 @@ const char *cli_data_dir(const char *opt);
 const char *cli_fuels_path(const char *opt, char *buf, size_t n);
 int cli_is_dir(const char *path);
 
+/* The files a command reads (copies of their names): its outputs must not replace them. */
+typedef struct cli_inputs {
+  char **v;
+  int n, cap;
+} cli_inputs;
+/* Add path (NULL is ignored); -1 when out of memory. */
+int cli_inputs_add(cli_inputs *in, const char *path);
+/* Add the diagram at path and every file it reads (subsystems, data files; bd_model_inputs),
+ * loaded with the root overrides set; a diagram that does not load adds only its path (the
+ * command reports the error when it loads it). */
+int cli_inputs_add_diagram(cli_inputs *in, const char *path, const cli_strs *set);
+void cli_inputs_free(cli_inputs *in);
+/* bd_out_check(path, in), printing the error: CLI_OK or CLI_ERROR. */
+int cli_output_ok(const char *path, const cli_inputs *in);
+/* The stream for a command's summary: stderr when its output file is "-" (standard output
+ * carries the file), else stdout. */
+FILE *cli_info(const char *out);
+
 #endif

@@ -9,6 +9,7 @@
 #include "bd_netlist.h"
 #include "blocks.h"
 #include "cli.h"
+#include "pl_gnuplot.h"
 #include "pr_diag.h"
 
 static const char diagnose_help[] =
@@ -17,7 +18,8 @@ static const char diagnose_help[] =
     "residual to effects of the library (doc/effects.md), add the significant ones to a copy\n"
     "of the diagram, calibrate them within their physical bounds and report the error before\n"
     "and after (doc/diagnose.md).\n\n"
-    "  -o, --output NEW.xml   write the diagram with the effects added (never the input)\n"
+    "  -o, --output NEW.xml   write the diagram with the effects added (never over a file the\n"
+    "                         command reads; through a symlink; '-' the standard output)\n"
     "      --validate FILE    a test the updated model is applied to unchanged (repeatable)\n"
     "      --json             print one JSON object instead of the tables\n"
     "      --plots DIR        pictures: measured vs before vs after fuel rate, residual,\n"
@@ -174,23 +176,17 @@ int cmd_diagnose(int argc, char **argv) {
     cli_usage_error("diagnose", "missing MEASURED.csv");
     goto done;
   }
-  /* nothing the command reads may be written */
-  if (out) {
-    const char *inputs[2 + 2 * PR_DIAG_MAX_FILES];
-    int ni = 0;
-    inputs[ni++] = o.vehicle;
-    for (int i = 0; i < o.nfiles; i++) inputs[ni++] = o.files[i];
-    for (int i = 0; i < o.nvalidate; i++) inputs[ni++] = o.validate[i];
-    for (int i = 0; i < ni; i++)
-      if (bd_same_file(out, inputs[i])) {
-        fprintf(stderr, "%s: -o names an input of this command; write the diagnosed diagram "
-                        "to a new file\n", out);
-        goto done;
-      }
-  }
   if (plots && !cli_is_dir(plots)) {
     fprintf(stderr, "alphasim diagnose: --plots %s: not a directory\n", plots);
     goto done;
+  }
+  bd_err e = {0};
+  if (plots) { /* before the (long) diagnosis */
+    char gp[4096];
+    if (pl_gnuplot_find("alphasim diagnose --plots", gp, sizeof gp, &e)) {
+      rc = cli_error(&e);
+      goto done;
+    }
   }
   const char *data = cli_data_dir(data_opt);
   if (!data || !cli_is_dir(data)) {
@@ -198,10 +194,19 @@ int cmd_diagnose(int argc, char **argv) {
                     "set ALPHASIM_DATA)\n");
     goto done;
   }
-  bd_err e = {0};
   pr_fuel fuel;
   char fuels[4096];
   snprintf(fuels, sizeof fuels, "%s/fuels.csv", data);
+  if (out) { /* nothing the command reads may be written */
+    cli_inputs in = {0};
+    cli_inputs_add_diagram(&in, o.vehicle, &set);
+    for (int i = 0; i < o.nfiles; i++) cli_inputs_add(&in, o.files[i]);
+    for (int i = 0; i < o.nvalidate; i++) cli_inputs_add(&in, o.validate[i]);
+    cli_inputs_add(&in, fuels);
+    const int refused = cli_output_ok(out, &in);
+    cli_inputs_free(&in);
+    if (refused) goto done;
+  }
   if (pr_fuel_load(fuels, test_fuel ? test_fuel : "tier2_cert", &fuel, &e)) {
     rc = cli_error(&e);
     goto done;
@@ -236,10 +241,10 @@ int cmd_diagnose(int argc, char **argv) {
     rc = cli_error(&e);
     goto done;
   }
-  if (json)
-    pr_diag_json(stdout, &o, r, out);
+  if (json) /* the report on stderr when the diagram went to stdout (-o -) */
+    pr_diag_json(cli_info(out), &o, r, out);
   else
-    pr_diag_print(stdout, &o, r);
+    pr_diag_print(cli_info(out), &o, r);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "alphasim diagnose: writing the report failed\n");
     goto done;

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "bd_out.h"
 #include "cli.h"
 #include "config.h"
 #include "en_map.h"
@@ -34,7 +35,7 @@ static const char build_help[] =
     "speed_rpm, torque[N*m] or torque_Nm, fuel[g/s] or fuel_g_per_s; other columns are\n"
     "ignored), sorted by speed, then torque; each run of equal speeds is a speed line (at least\n"
     "3 lines of at least 4 points; torque and fuel positive).\n\n"
-    "  -o, --output FILE        the map (required); written atomically\n"
+    "  -o, --output FILE        the map (required); written atomically, never over an input\n"
     "      --displacement L     swept volume in litres (required)\n"
     "      --cylinders N        3, 4, 6 or 8: the I3, I4, V6 or V8 friction row of the paper's\n"
     "                           Eq. 2 (required)\n"
@@ -54,7 +55,7 @@ static const char build_help[] =
     "                           CT pumping loss (default 30 kPa; an assumption)\n"
     "      --fit-points K       measured points per fitted coefficient on a speed line\n"
     "                           (default 2; larger smooths more)\n"
-    "  -q, --quiet              print nothing but warnings and errors\n"
+    "  -q, --quiet              print nothing but warnings and errors (no 'wrote FILE')\n"
     "  -h, --help               this text\n\n"
     "Prints the fit error of the map at the measured points (RMS and max, absolute and\n"
     "relative), which the map file's comment header also records. Exit status: 0 written, 2\n"
@@ -65,7 +66,8 @@ static const char plot_help[] =
     "Draw the brake-thermal-efficiency map BTE = T w / (fuel LHV) of an engine map: coloured,\n"
     "with contours every 2 % from 10 % up to the peak (marked), the WOT and closed-throttle\n"
     "curves and, with --points, the measured points.\n\n"
-    "  -o, --output FILE        the picture, .png or .svg (required); written atomically\n"
+    "  -o, --output FILE        the picture, .png or .svg (required); written atomically,\n"
+    "                           never over an input\n"
     "  -p, --points FILE        measured points to draw (the 'map build' input format)\n"
     "      --title TEXT         the title (default: the map's file name)\n"
     "      --lhv MJKG           lower heating value in MJ/kg (default: the map's header)\n"
@@ -188,6 +190,17 @@ static int map_build(int argc, char **argv) {
                            "Eq. 2 is for light-duty engines (0.1 to 2 L per cylinder)", disp_L,
                            cylinders, vcyl);
 
+  if (quiet) bd_out_set_notice(NULL);
+  char fbuf[4096];
+  const char *fuels = cli_fuels_path(fuels_opt, fbuf, sizeof fbuf);
+  {
+    cli_inputs in = {0};
+    cli_inputs_add(&in, points);
+    cli_inputs_add(&in, fuels);
+    const int refused = cli_output_ok(out, &in);
+    cli_inputs_free(&in);
+    if (refused) return refused;
+  }
   bd_err e = {0};
   en_fuel fuel;
   en_points *p = NULL;
@@ -197,8 +210,7 @@ static int map_build(int argc, char **argv) {
   size_t clen = 0;
   FILE *cf = NULL;
   int rc = CLI_ERROR;
-  char fbuf[4096];
-  if (en_fuel_find(cli_fuels_path(fuels_opt, fbuf, sizeof fbuf), fuel_name, &fuel, &e)) {
+  if (en_fuel_find(fuels, fuel_name, &fuel, &e)) {
     rc = cli_error(&e);
     goto out;
   }
@@ -290,15 +302,17 @@ static int map_build(int argc, char **argv) {
     goto out;
   }
   if (!quiet) {
-    printf("%s: %d points on %d speed lines (%g-%g rpm); fuel %s, LHV %.2f MJ/kg\n", points, p->n,
-           p->nlines, w_first / EN_RPM, w_last / EN_RPM, fuel.name, fuel.lhv / 1e6);
-    printf("fit at the measured points: RMS %.4f g/s (%.2f %%), max %.4f g/s at %s; "
-           "max relative %.2f %% at %s\n", s.rms_abs * 1e3, 100 * s.rms_rel, s.max_abs * 1e3, pa,
-           100 * s.max_rel, pr);
-    printf("closed throttle %.1f N*m at %g rpm to %.1f N*m at %g rpm; peak BTE %.1f %% at %g rpm "
-           "%g N*m\n", map->ct[0], t->bp[0][0] / EN_RPM, map->ct[ns - 1],
-           t->bp[0][ns - 1] / EN_RPM, 100 * bte, bw / EN_RPM, bT);
-    printf("wrote %s: %d speeds x %d torques\n", out, ns, nt);
+    FILE *info = cli_info(out);
+    fprintf(info, "%s: %d points on %d speed lines (%g-%g rpm); fuel %s, LHV %.2f MJ/kg\n",
+            points, p->n, p->nlines, w_first / EN_RPM, w_last / EN_RPM, fuel.name,
+            fuel.lhv / 1e6);
+    fprintf(info, "fit at the measured points: RMS %.4f g/s (%.2f %%), max %.4f g/s at %s; "
+            "max relative %.2f %% at %s\n", s.rms_abs * 1e3, 100 * s.rms_rel, s.max_abs * 1e3,
+            pa, 100 * s.max_rel, pr);
+    fprintf(info, "closed throttle %.1f N*m at %g rpm to %.1f N*m at %g rpm; peak BTE %.1f %% at "
+            "%g rpm %g N*m\n", map->ct[0], t->bp[0][0] / EN_RPM, map->ct[ns - 1],
+            t->bp[0][ns - 1] / EN_RPM, 100 * bte, bw / EN_RPM, bT);
+    fprintf(info, "map %s: %d speeds x %d torques\n", out, ns, nt);
   }
   rc = CLI_OK;
   goto out;
@@ -345,6 +359,14 @@ static int map_plot(int argc, char **argv) {
   const char *mapfile = argv[optind++];
   if (optind < argc) return cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
   if (!out) return cli_usage_error(cmd, "-o OUT.png|svg is required");
+  {
+    cli_inputs in = {0};
+    cli_inputs_add(&in, mapfile);
+    cli_inputs_add(&in, points);
+    const int refused = cli_output_ok(out, &in);
+    cli_inputs_free(&in);
+    if (refused) return refused;
+  }
   bd_err e = {0};
   en_map *m = NULL;
   en_points *p = NULL;

@@ -18,7 +18,8 @@
 static const char plot_help[] =
     "usage: alphasim plot RESULT.csv -o OUT.png|svg [--kind KIND] [options]\n"
     "Draw a vehicle run's log (the CSV of 'alphasim run': time[s] first, units in the headers).\n\n"
-    "  -o, --output FILE        the picture, .png or .svg (required); written atomically\n"
+    "  -o, --output FILE        the picture, .png or .svg (required); written atomically,\n"
+    "                           never over an input\n"
     "  -k, --kind KIND          speed      vehicle speed and target speed over time (default)\n"
     "                           gear       gear and converter lockup over time (lockup if\n"
     "                                      the log has it)\n"
@@ -149,7 +150,8 @@ static int series(pl_plot *p, const bd_csv *c, const int *col, const bd_unit *co
     }
     fputc('\n', f);
   }
-  if (fclose(f) != 0) return bd_err_set(e, p->out, 0, "cannot write the plot data");
+  const int bad = ferror(f);
+  if (fclose(f) != 0 || bad) return bd_err_set(e, p->out, 0, "cannot write the plot data");
   return 0;
 }
 
@@ -240,6 +242,14 @@ int cmd_plot(int argc, char **argv) {
     goto out;
   }
 
+  {
+    cli_inputs in = {0};
+    cli_inputs_add(&in, result);
+    cli_inputs_add(&in, mapfile);
+    const int refused = cli_output_ok(out, &in);
+    cli_inputs_free(&in);
+    if (refused) goto out;
+  }
   bd_err e = {0};
   if (!(c = bd_csv_read(result, &e))) goto fail;
   const char *kn = kind_names[kind];

@@ -6,12 +6,16 @@
 
 #include "blocks.h"
 #include "bd_netlist.h"
+#include "bd_out.h"
 #include "cli.h"
 
 static const char run_help[] =
     "usage: alphasim run MODEL.xml [options]\n"
     "Simulate a diagram and write the logged signals as CSV (time[s] first, units in every\n"
-    "header). The file is written atomically: on any error nothing is left behind.\n\n"
+    "header). The file is written atomically: on any error nothing is left behind. It is\n"
+    "never one the diagram reads (refused, exit 2); a symlink is written through, a device or\n"
+    "FIFO in place, '-' is the standard output (the summary then goes to stderr). A diagram\n"
+    "may name its log (<logging file>) only below its own directory; -o names any file.\n\n"
     "  -o, --output FILE      CSV file for the log (default: <logging file> in the diagram)\n"
     "  -l, --log PATTERN      also log block outputs matching PATTERN ('engine/*', 'veh.v',\n"
     "                         'all'); 'none' turns all logging off (no cost in the step loop)\n"
@@ -21,7 +25,7 @@ static const char run_help[] =
     "      --start T          start time, s (may be negative)\n"
     "      --stop T           stop time, s\n"
     "      --decimation N     log every Nth step\n"
-    "  -q, --quiet            print nothing on success\n"
+    "  -q, --quiet            print nothing on success (not even 'wrote FILE' on stderr)\n"
     "  -h, --help             this text\n";
 
 static const char check_help[] =
@@ -84,6 +88,7 @@ int cmd_run(int argc, char **argv) {
     cli_strs_free(&a.log);
     return rc < 0 && rc != CLI_ERROR ? CLI_OK : rc;
   }
+  if (a.quiet) bd_out_set_notice(NULL);
   bd_err e = {0};
   bd_model *m = bd_model_load(a.model, &a.o, &e);
   if (!m) {
@@ -99,11 +104,13 @@ int cmd_run(int argc, char **argv) {
     bd_model_stats(m, &s);
     double t0, t1, h;
     bd_model_time(m, &t0, &t1, &h);
-    printf("%s: %d blocks, %d states; %ld steps of %g s (%g to %g s) in %.3f s", a.model,
-           s.nblocks, s.nx, s.steps, h, t0, t1, s.run_s);
-    if (s.run_s > 0) printf(", %.0fx real time", (t1 - t0) / s.run_s);
-    printf("\n");
-    if (s.rows > 0) printf("wrote %ld rows x %d signals\n", s.rows, s.nlog);
+    const char *out = bd_model_output(m);
+    FILE *info = cli_info(out);
+    fprintf(info, "%s: %d blocks, %d states; %ld steps of %g s (%g to %g s) in %.3f s", a.model,
+            s.nblocks, s.nx, s.steps, h, t0, t1, s.run_s);
+    if (s.run_s > 0) fprintf(info, ", %.0fx real time", (t1 - t0) / s.run_s);
+    fprintf(info, "\n");
+    if (s.rows > 0) fprintf(info, "logged %ld rows x %d signals\n", s.rows, s.nlog);
   }
   rc = CLI_OK;
 out:

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "blocks.h"
+#include "bd_out.h"
 #include "cli.h"
 #include "pr_synth.h"
 
@@ -15,7 +16,7 @@ static const char synth_help[] =
     "chassis-dyno fuel meter would record at 1 Hz, in the Argonne D3 layout (doc/diagnose.md):\n"
     "a test for `alphasim diagnose`.\n\n"
     "  -c, --cycle NAME|FILE  udds, hwfet, us06 (DATA/cycles/NAME_mph.csv) or a cycle CSV\n"
-    "  -o, --output FILE      the test (written atomically, never over an input)\n"
+    "  -o, --output FILE      the test (written atomically, never over an input; '-': stdout)\n"
     "  -e, --effect NAME      add this effect (repeatable; doc/effects.md)\n"
     "  -p, --param K=V        a parameter of the last --effect (or EFFECT.K=V); V is an\n"
     "                         expression, units allowed: tau=120[s] (repeatable)\n"
@@ -33,7 +34,7 @@ static const char synth_help[] =
     "      --test-fuel NAME   fuel whose density converts g/s to cc/s (default tier2_cert)\n"
     "  -s, --set NAME=VALUE   override a root parameter of the vehicle (repeatable)\n"
     "      --data DIR         data directory with fuels.csv and cycles/\n"
-    "  -q, --quiet            no summary line\n"
+    "  -q, --quiet            no summary line (and no 'wrote FILE' on stderr)\n"
     "  -h, --help             this text\n";
 
 static int number(const char *opt, const char *s, double lo, double hi, double *v) {
@@ -189,6 +190,16 @@ int cmd_synth(int argc, char **argv) {
   pr_fuel fuel;
   char fuels[4096];
   snprintf(fuels, sizeof fuels, "%s/fuels.csv", data);
+  {
+    cli_inputs in = {0};
+    cli_inputs_add_diagram(&in, o.vehicle, &set);
+    cli_inputs_add(&in, o.cycle);
+    cli_inputs_add(&in, fuels);
+    const int refused = cli_output_ok(out, &in);
+    cli_inputs_free(&in);
+    if (refused) goto done;
+  }
+  if (quiet) bd_out_set_notice(NULL);
   if (pr_fuel_load(fuels, test_fuel, &fuel, &e)) {
     rc = cli_error(&e);
     goto done;
@@ -203,10 +214,11 @@ int cmd_synth(int argc, char **argv) {
     goto done;
   }
   if (!quiet) {
-    printf("synth: %s, %ld rows; fuel %.2f g with", out, r.rows, r.fuel_g);
-    for (int i = 0; i < o.nfx; i++) printf("%s %s", i ? "," : "", o.fx[i].fx->name);
-    printf("%s against %.2f g without (%+.2f %%); the readings integrate to %.2f g\n",
-           o.nfx ? "" : " no effect", r.fuel_base_g, r.effect_pct, r.meas_g);
+    FILE *info = cli_info(out);
+    fprintf(info, "synth: %s, %ld rows; fuel %.2f g with", out, r.rows, r.fuel_g);
+    for (int i = 0; i < o.nfx; i++) fprintf(info, "%s %s", i ? "," : "", o.fx[i].fx->name);
+    fprintf(info, "%s against %.2f g without (%+.2f %%); the readings integrate to %.2f g\n",
+            o.nfx ? "" : " no effect", r.fuel_base_g, r.effect_pct, r.meas_g);
   }
   rc = CLI_OK;
 done:

@@ -10,8 +10,11 @@
 
 #include "bd.h"
 #include "bd_block.h"
+#include "bd_out.h"
+#include "bd_tmp.h"
 #include "blocks.h"
 #include "cli.h"
+#include "pl_gnuplot.h"
 #include "pr_report.h"
 #include "pr_run.h"
 
@@ -68,8 +71,10 @@ static int parse_cycles(const char *list, int *want, int *combined) {
   return rc;
 }
 
-/* Rename (commit) or remove every series file written under the temporary suffix. */
-static int finish_series(const pr_opts *o, const int *want, int commit) {
+/* Before the runs (step 0): refuse a series file that is one of the command's inputs and
+ * register the temporary names (removed on signals). After them: move each temporary to its
+ * place (step 1, commit) or remove it (step 2). */
+static int series_files(const pr_opts *o, const int *want, int step, const cli_inputs *in) {
   int rc = 0;
   pr_opts final = *o;
   final.series_suffix = "";
@@ -77,15 +82,19 @@ static int finish_series(const pr_opts *o, const int *want, int commit) {
     if (!want[id]) continue;
     for (int k = 0; k < pr_tests[id].nrun; k++) {
       char *tmp = pr_series_path(o, (pr_test_id)id, k), *dst = pr_series_path(&final, id, k);
-      if (tmp && dst && access(tmp, F_OK) == 0) {
-        if (!commit)
+      if (!tmp || !dst) {
+        rc = -1;
+      } else if (step == 0) {
+        if (cli_output_ok(dst, in)) rc = -1;
+        bd_tmp_add(tmp, 0);
+      } else if (access(tmp, F_OK) == 0) {
+        bd_err e = {0};
+        if (step == 2)
           unlink(tmp);
-        else if (rename(tmp, dst) != 0) {
-          fprintf(stderr, "alphasim test: %s: %s\n", dst, strerror(errno));
-          unlink(tmp);
-          rc = -1;
-        }
+        else if (bd_out_move(tmp, dst, NULL, 0, &e))
+          rc = cli_error(&e);
       }
+      if (step > 0) bd_tmp_remove(tmp);
       free(tmp);
       free(dst);
     }
@@ -229,6 +238,14 @@ int cmd_test(int argc, char **argv) {
     fprintf(stderr, "alphasim test: --plots %s: not a directory\n", plots);
     goto out;
   }
+  if (plots) { /* before anything is run, printed or written */
+    char gp[4096];
+    bd_err ge = {0};
+    if (pl_gnuplot_find("alphasim test --plots", gp, sizeof gp, &ge)) {
+      rc = cli_error(&ge);
+      goto out;
+    }
+  }
   if (plots && !series) series = plots; /* the pictures are drawn from the series */
   if (series && !cli_is_dir(series)) {
     fprintf(stderr, "alphasim test: --series %s: not a directory\n", series);
@@ -254,7 +271,16 @@ int cmd_test(int argc, char **argv) {
   po.series_dir = series;
   po.series_suffix = suffix;
   pr_vehicle veh = {vehicle, bk_registry, set.v, set.n};
-  series_started = series != NULL;
+  if (series) {
+    cli_inputs in = {0};
+    cli_inputs_add_diagram(&in, vehicle, &set);
+    cli_inputs_add(&in, fuels);
+    series_started = 1;
+    const int refused = series_files(&po, want, 0, &in);
+    cli_inputs_free(&in);
+    if (refused) goto out;
+    bd_out_set_notice(NULL); /* the .part files are this command's own temporaries */
+  }
   for (int id = 0; id < PR_NTEST; id++) {
     if (!want[id]) continue;
     if (pr_run_test(&veh, (pr_test_id)id, &po, &res->test[id], &e)) {
@@ -285,12 +311,13 @@ int cmd_test(int argc, char **argv) {
   }
   if (series_started) {
     series_started = 0;
-    if (finish_series(&po, want, 1)) goto out;
+    bd_out_set_notice(stderr);
+    if (series_files(&po, want, 1, NULL)) goto out;
   }
   if (plots && draw_plots(&po, want, vehicle, &set, plots)) goto out;
   rc = CLI_OK;
 out:
-  if (series_started) finish_series(&po, want, 0);
+  if (series_started) series_files(&po, want, 2, NULL);
   free(res);
   cli_strs_free(&set);
   return rc;

@@ -1,4 +1,6 @@
-/* main.c: alphasim entry point: dispatch to subcommands. */
+/* main.c: alphasim entry point: dispatch to subcommands; standard output checked at the end. */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "bd_out.h"
+#include "blocks.h"
 #include "cli.h"
 #include "config.h"
 
@@ -105,13 +109,85 @@ const char *cli_fuels_path(const char *opt, char *buf, size_t n) {
   return "data/fuels.csv";
 }
 
+int cli_inputs_add(cli_inputs *in, const char *path) {
+  if (!path) return 0;
+  if (in->n >= in->cap) {
+    const int nc = in->cap ? in->cap * 2 : 16;
+    char **nv = realloc(in->v, sizeof(char *) * (size_t)nc);
+    if (!nv) return -1;
+    in->v = nv;
+    in->cap = nc;
+  }
+  if (!(in->v[in->n] = strdup(path))) return -1;
+  in->n++;
+  return 0;
+}
+
+int cli_inputs_add_diagram(cli_inputs *in, const char *path, const cli_strs *set) {
+  if (cli_inputs_add(in, path)) return -1;
+  bd_opts o = {0};
+  o.registry = bk_registry;
+  o.set = set ? set->v : NULL;
+  o.nset = set ? set->n : 0;
+  o.keep_on_error = 1; /* a diagram that does not compile still names its files */
+  bd_err e = {0};
+  bd_model *m = bd_model_load(path, &o, &e);
+  if (!m) return 0;
+  int n = 0, rc = 0;
+  const char **v = bd_model_inputs(m, &n);
+  if (!v) rc = -1;
+  for (int i = 0; i < n && !rc; i++) rc = cli_inputs_add(in, v[i]);
+  free(v);
+  bd_model_free(m);
+  return rc;
+}
+
+void cli_inputs_free(cli_inputs *in) {
+  for (int i = 0; i < in->n; i++) free(in->v[i]);
+  free(in->v);
+  in->v = NULL;
+  in->n = in->cap = 0;
+}
+
+int cli_output_ok(const char *path, const cli_inputs *in) {
+  bd_err e = {0};
+  if (bd_out_check(path, (const char *const *)in->v, in->n, &e)) return cli_error(&e);
+  return CLI_OK;
+}
+
+FILE *cli_info(const char *out) { return bd_out_is_stdout(out) ? stderr : stdout; }
+
+/* A closed standard descriptor gets /dev/null opened the wrong way round: a write to a closed
+ * stdout then fails (EBADF) instead of going into the next file the program opens. */
+static void hold_std_fds(void) {
+  for (int fd = 0; fd <= 2; fd++) {
+    if (fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int n = open("/dev/null", fd == 0 ? O_WRONLY : O_RDONLY);
+    if (n >= 0 && n != fd) {
+      dup2(n, fd);
+      close(n);
+    }
+  }
+}
+
+/* Flush and close standard output: a full disk or a closed descriptor is an error (exit 2),
+ * not a silent loss of the results. */
+static int close_stdout(void) {
+  errno = 0;
+  int err = fflush(stdout) != 0 || ferror(stdout) ? (errno ? errno : EIO) : 0;
+  if (fclose(stdout) != 0 && !err) err = errno ? errno : EIO;
+  if (!err) return 0;
+  fprintf(stderr, "alphasim: cannot write the standard output: %s\n", strerror(err));
+  return -1;
+}
+
 void cli_strs_free(cli_strs *s) {
   free(s->v);
   s->v = NULL;
   s->n = s->cap = 0;
 }
 
-int main(int argc, char **argv) {
+static int dispatch(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
     return CLI_ERROR;
@@ -129,4 +205,12 @@ int main(int argc, char **argv) {
   fprintf(stderr, "alphasim: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return CLI_ERROR;
+}
+
+int main(int argc, char **argv) {
+  hold_std_fds();
+  bd_out_set_notice(stderr); /* "wrote FILE" for every file written; -q turns it off */
+  int rc = dispatch(argc, argv);
+  if (close_stdout()) rc = CLI_ERROR;
+  return rc;
 }

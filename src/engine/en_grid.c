@@ -1,17 +1,15 @@
 /* en_grid.c: the gridded engine map: sampling the fitted surface, the map file (write
  * atomically, read with checks), fuel/WOT/CT lookup and the fit error at measured points. */
 #include <assert.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <gsl/gsl_sort.h>
 
 #include "bd_csv.h"
+#include "bd_out.h"
 #include "en_map.h"
 
 #define MAX_GRID_POINTS 1000000L /* a finer grid is certainly a mistake in the steps */
@@ -173,25 +171,9 @@ double en_map_peak_bte(const en_map *m, double lhv, double *wp, double *Tp) {
 /* ---- the file ----------------------------------------------------------------------------- */
 
 int en_map_write(const en_map *m, const char *comment, const char *path, bd_err *e) {
-  char *tmp = NULL;
-  if (asprintf(&tmp, "%s.tmp.XXXXXX", path) < 0) return bd_err_set(e, path, 0, "out of memory");
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    bd_err_set(e, path, 0, "cannot write the map: %s", strerror(errno));
-    free(tmp);
-    return -1;
-  }
-  mode_t um = umask(0); /* mkstemp makes 0600 files; give the map the usual permissions */
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0) { /* not fatal */
-  }
-  FILE *f = fdopen(fd, "w");
-  if (!f) {
-    close(fd);
-    unlink(tmp);
-    free(tmp);
-    return bd_err_set(e, path, 0, "cannot write the map: %s", strerror(errno));
-  }
+  bd_out *o = bd_out_open(path, NULL, 0, e);
+  if (!o) return -1;
+  FILE *f = bd_out_file(o);
   if (comment) fputs(comment, f);
   fprintf(f, "# displacement_L=%.6g cylinders=%d fuel=%s lhv_MJ_per_kg=%.6g\n",
           m->displacement * 1e3, m->cylinders, m->fuel_name[0] ? m->fuel_name : "unknown",
@@ -202,16 +184,7 @@ int en_map_write(const en_map *m, const char *comment, const char *path, bd_err 
     for (int j = 0; j < t->len[1]; j++)
       fprintf(f, "%.6g,%.6g,%.6g,%.6g,%.6g\n", t->bp[0][i] / EN_RPM, t->bp[1][j],
               t->v[(long)i * t->len[1] + j] * 1e3, m->wot[i], m->ct[i]);
-  int bad = fflush(f) != 0 || ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (bad || rename(tmp, path) != 0) {
-    bd_err_set(e, path, 0, "cannot write the map: %s", strerror(errno));
-    unlink(tmp);
-    free(tmp);
-    return -1;
-  }
-  free(tmp);
-  return 0;
+  return bd_out_commit(o, e);
 }
 
 /* Metadata words "key=value" in the '#' lines of the file. */

@@ -177,7 +177,8 @@ double en_map_ct(const en_map *m, double w);
 /* Write the map file: the comment lines (each "# ..."; may be NULL), the metadata line
  * "# displacement_L=... cylinders=... fuel=... lhv_MJ_per_kg=...", the header
  * "speed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]" and one row per grid point, speed-major.
- * Atomic: a temporary file in the same directory, renamed at the end. */
+ * Through bd_out.h: a regular file atomically (a temporary beside it, renamed at the end), a
+ * device or FIFO in place, "-" to standard output; the caller refuses its inputs first. */
 int en_map_write(const en_map *m, const char *comment, const char *path, bd_err *e);
 
 /* Read a map file (any units in the headers; columns speed, torque, fuel, wot, ct; rows in any

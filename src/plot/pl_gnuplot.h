@@ -1,5 +1,5 @@
 /* pl_gnuplot.h: pictures drawn by gnuplot from a generated script and data files kept in a
- * temporary directory; PNG or SVG by the output's extension, written atomically. */
+ * temporary directory; PNG or SVG by the output's extension, written through bd_out.h. */
 #ifndef PL_GNUPLOT_H
 #define PL_GNUPLOT_H
 
@@ -15,6 +15,7 @@ typedef enum pl_format { PL_PNG, PL_SVG } pl_format;
 
 typedef struct pl_plot {
   char *out;        /* the picture's path */
+  char *gnuplot;    /* the executable found by pl_gnuplot_find */
   pl_format fmt;    /* from the extension of out */
   int width;        /* pixels */
   int height;       /* pixels */
@@ -27,7 +28,8 @@ typedef struct pl_plot {
 } pl_plot;
 
 /* Start a picture for out (extension .png or .svg, case-insensitive), width x height pixels.
- * Makes the temporary directory. NULL with "OUT: ..." on error. */
+ * Finds gnuplot (pl_gnuplot_find), makes the temporary directory (removed on signals too,
+ * bd_tmp.h). NULL with "OUT: ..." on error. */
 pl_plot *pl_open(const char *out, int width, int height, bd_err *e);
 
 /* Remove the temporary directory and its files, free p (NULL allowed). */
@@ -46,11 +48,15 @@ const char *pl_quoted(const char *s, char *buf, size_t n);
 
 /* The gnuplot executable: $ALPHASIM_GNUPLOT if set and not empty, else GNUPLOT_PATH. */
 const char *pl_gnuplot_path(void);
+/* Find it (a name without '/' in $PATH) and check it can be run, before any work is done: its
+ * path in buf (size n), or -1 with "WHAT: cannot run gnuplot (...)". */
+int pl_gnuplot_find(const char *what, char *buf, size_t n, bd_err *e);
 
-/* Run gnuplot on the script: terminal (pngcairo or svg, UTF-8, DejaVu Sans), output to a
- * temporary file beside out, then the body; on success the file is renamed to out. -1 with
+/* Run gnuplot on the script: terminal (pngcairo or svg, UTF-8, DejaVu Sans), output to a file
+ * in the temporary directory, then the body; on success the picture is moved to out
+ * (bd_out_move: renamed or copied; through symlinks; devices and FIFOs in place). -1 with
  * "OUT: ..." when gnuplot is missing, fails (its first error line is quoted) or writes
- * nothing; no file is left at out then. */
+ * nothing; no file is left at out then. The caller refuses its inputs as out first. */
 int pl_run(pl_plot *p, bd_err *e);
 
 #endif

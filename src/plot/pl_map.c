@@ -8,6 +8,12 @@
 #define NW 120 /* BTE samples across speed */
 #define NT 120 /* BTE samples across torque, from 0 to the highest WOT torque */
 
+/* Close a data file: nonzero when a write or the close failed. */
+static int close_data(FILE *f) {
+  const int bad = ferror(f);
+  return fclose(f) != 0 || bad;
+}
+
 int pl_map(pl_plot *p, const en_map *m, const pl_map_opts *o, bd_err *e) {
   assert(p && m && o && o->lhv > 0);
   const bk_table *t = m->fuel;
@@ -41,17 +47,17 @@ int pl_map(pl_plot *p, const en_map *m, const pl_map_opts *o, bd_err *e) {
     }
     fputc('\n', f);
   }
-  if (fclose(f) != 0) return bd_err_set(e, p->out, 0, "cannot write the plot data");
+  if (close_data(f)) return bd_err_set(e, p->out, 0, "cannot write the plot data");
   pl_cmd(p, "bte = %s\n", pl_quoted(path, q, sizeof q));
   if (!(f = pl_data(p, "envelope.dat", path, sizeof path, e))) return -1;
   for (int i = 0; i < ns; i++) fprintf(f, "%.6g %.6g %.6g\n", t->bp[0][i] / EN_RPM, m->wot[i], m->ct[i]);
-  if (fclose(f) != 0) return bd_err_set(e, p->out, 0, "cannot write the plot data");
+  if (close_data(f)) return bd_err_set(e, p->out, 0, "cannot write the plot data");
   pl_cmd(p, "envelope = %s\n", pl_quoted(path, q, sizeof q));
   const int points = o->w && o->T && o->n > 0;
   if (points) {
     if (!(f = pl_data(p, "points.dat", path, sizeof path, e))) return -1;
     for (int i = 0; i < o->n; i++) fprintf(f, "%.6g %.6g\n", o->w[i] / EN_RPM, o->T[i]);
-    if (fclose(f) != 0) return bd_err_set(e, p->out, 0, "cannot write the plot data");
+    if (close_data(f)) return bd_err_set(e, p->out, 0, "cannot write the plot data");
     pl_cmd(p, "points = %s\n", pl_quoted(path, q, sizeof q));
   }
   const double lo = peak >= 20 ? 10 : 2, hi = 2 * floor(peak / 2);
@@ -84,7 +90,7 @@ int pl_map(pl_plot *p, const en_map *m, const pl_map_opts *o, bd_err *e) {
          tmin - 0.06 * span, tmax + 0.06 * span);
   if (!(f = pl_data(p, "peak.dat", path, sizeof path, e))) return -1;
   fprintf(f, "%.6g %.6g 0\n", pw / EN_RPM, pT);
-  if (fclose(f) != 0) return bd_err_set(e, p->out, 0, "cannot write the plot data");
+  if (close_data(f)) return bd_err_set(e, p->out, 0, "cannot write the plot data");
   pl_cmd(p, "peak = %s\n", pl_quoted(path, q, sizeof q));
   char pk[160];
   snprintf(pk, sizeof pk, "peak %.1f %% (%.0f rpm, %.0f N·m)", peak, pw / EN_RPM, pT);

@@ -336,7 +336,11 @@ static int plot_file(const dg_file *f, const char *dir, bd_err *e) {
     }
     fprintf(d, "%g %g %g %g %g %g %g %g %g\n", f->m.t[i], m, b, a, m - b, m - a, cm, cb, ca);
   }
-  fclose(d);
+  const int bad = ferror(d);
+  if (fclose(d) != 0 || bad) {
+    pl_close(p);
+    return bd_err_set(e, out, 0, "cannot write the plot data");
+  }
   pl_quoted(path, q, sizeof q);
   char title[300];
   snprintf(title, sizeof title, "%s: measured fuel against the model before and after diagnose",

@@ -13,6 +13,7 @@
 
 #include "pr_diag_int.h"
 #include "pr_edit.h"
+#include "bd_tmp.h"
 
 /* ---- tests ---------------------------------------------------------------------------------- */
 
@@ -27,14 +28,16 @@ static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
   char path[4200];
   snprintf(path, sizeof path, "%s/f%d_run%d%s.csv", D->tmpdir, (int)(f - D->f), r + 1,
            plain ? "_measured" : "");
+  char **dst = plain ? &f->plain[r] : &f->cycle[r];
+  if (!*dst) bd_tmp_add(path, 0); /* removed on signals too (rewritten under the same name) */
   FILE *o = fopen(path, "w");
   if (!o) return bd_err_set(e, path, 0, "cannot write the trace: %s", strerror(errno));
   fprintf(o, "# %s for %s, run %d (file time %.3f s at t = 0)\ntime[s],speed[m/s]\n",
           plain ? "measured speed" : "driver trace", f->m.path, r + 1, f->m.run[r].t0);
   const double *y = plain ? f->vm[r] : f->u[r];
   for (long k = 0; k < f->nu[r]; k++) fprintf(o, "%.9g,%.9g\n", f->tk[r][k], y[k]);
-  if (fclose(o) != 0) return bd_err_set(e, path, 0, "cannot write the trace");
-  char **dst = plain ? &f->plain[r] : &f->cycle[r];
+  const int bad = ferror(o);
+  if (fclose(o) != 0 || bad) return bd_err_set(e, path, 0, "cannot write the trace");
   free(*dst);
   if (!(*dst = strdup(path))) return bd_err_set(e, NULL, 0, "out of memory");
   return 0;
@@ -135,6 +138,7 @@ int dg_files_read(pr_diag *D, bd_err *e) {
     D->tmpdir[0] = '\0';
     return bd_err_set(e, NULL, 0, "cannot create a temporary directory: %s", strerror(err));
   }
+  bd_tmp_add(D->tmpdir, 1);
   for (int k = 0; k < o->nfiles + o->nvalidate; k++) {
     const int val = k >= o->nfiles;
     const char *path = val ? o->validate[k - o->nfiles] : o->files[k];
@@ -171,10 +175,12 @@ void dg_files_free(pr_diag *D) {
     for (int r = 0; r < PR_MEAS_MAX_RUN; r++) {
       if (f->cycle[r]) {
         unlink(f->cycle[r]);
+        bd_tmp_remove(f->cycle[r]);
         free(f->cycle[r]);
       }
       if (f->plain[r]) {
         unlink(f->plain[r]);
+        bd_tmp_remove(f->plain[r]);
         free(f->plain[r]);
       }
       free(f->u[r]);
@@ -195,7 +201,10 @@ void dg_files_free(pr_diag *D) {
     free(f->ga);
     pr_meas_free(&f->m);
   }
-  if (D->tmpdir[0]) rmdir(D->tmpdir);
+  if (D->tmpdir[0]) {
+    rmdir(D->tmpdir);
+    bd_tmp_remove(D->tmpdir);
+  }
   free(D->meas);
   free(D->seg);
   free(D->pidx);

@@ -15,6 +15,7 @@
 #include <libxml/xmlsave.h>
 
 #include "bd_netlist.h"
+#include "bd_out.h"
 
 #define DEFAULT_INDENT "  "   /* root children's indentation when the file shows none */
 #define UNIQUE_MAX 99999      /* pr_edit_unique_name tries stem_2 .. stem_UNIQUE_MAX */
@@ -953,7 +954,7 @@ static int rewrite_paths(const pr_edit *ed, xmlNodePtr n, const char *out_dir) {
   return 0;
 }
 
-/* Refuse path when it is the opened file (any name of it), a directory or not a file. */
+/* Refuse path when it is the opened file (any name of it) or a directory. */
 static int check_target(const pr_edit *ed, const char *path, bd_err *e) {
   struct stat st, now;
   if (stat(path, &st) == 0) {
@@ -966,69 +967,19 @@ static int check_target(const pr_edit *ed, const char *path, bd_err *e) {
                         "copy to another file",
                         ed->path);
     if (S_ISDIR(st.st_mode)) return bd_err_set(e, path, 0, "cannot write: is a directory");
-    if (!S_ISREG(st.st_mode)) return bd_err_set(e, path, 0, "cannot write: not a regular file");
   }
   return 0;
-}
-
-/* Write len bytes of text to a temporary file beside path, fsync, rename over path. */
-static int write_atomic(const char *path, const char *dir, const char *text, size_t len,
-                        bd_err *e) {
-  char *tmp = NULL;
-  if (asprintf(&tmp, "%s.tmp.XXXXXX", path) < 0) return bd_err_set(e, path, 0, "out of memory");
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
-    free(tmp);
-    return -1;
-  }
-  mode_t um = umask(0); /* mkstemp makes 0600 files; give the diagram the usual permissions */
-  umask(um);
-  int rc = -1;
-  if (fchmod(fd, 0666 & ~um) != 0) { /* not fatal */
-  }
-  for (size_t off = 0; off < len;) {
-    ssize_t w = write(fd, text + off, len - off);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      bd_err_set(e, path, 0, "cannot write: %s", w < 0 ? strerror(errno) : "short write");
-      goto done;
-    }
-    off += (size_t)w;
-  }
-  if (fsync(fd) != 0) {
-    bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  int cr = close(fd);
-  fd = -1;
-  if (cr != 0) {
-    bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  if (rename(tmp, path) != 0) {
-    bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  rc = 0;
-  int dfd = open(dir, O_RDONLY | O_DIRECTORY); /* make the rename durable (best effort) */
-  if (dfd >= 0) {
-    (void)fsync(dfd);
-    close(dfd);
-  }
-done:
-  if (fd >= 0) close(fd);
-  if (rc) unlink(tmp);
-  free(tmp);
-  return rc;
 }
 
 int pr_edit_write(pr_edit *ed, const char *path, bd_err *e) {
   assert(ed);
   if (!path || !*path) return bd_err_set(e, ed->path, 0, "edit: no output file named");
   if (check_target(ed, path, e)) return -1;
-  char *dir = dir_of(path);
-  if (!dir) return bd_err_set(e, path, 0, "out of memory");
+  /* the file written: through symlinks to their target; standard output as from here */
+  char *target = bd_out_is_stdout(path) ? strdup("./-") : bd_out_target(path);
+  char *dir = target ? dir_of(target) : NULL;
+  free(target);
+  if (!dir) return bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
   char *out_dir = realpath(dir, NULL);
   if (!out_dir) {
     bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
@@ -1047,7 +998,8 @@ int pr_edit_write(pr_edit *ed, const char *path, bd_err *e) {
   } else {
     text = serialize(ed, ed->doc, &len, e);
   }
-  int rc = text ? write_atomic(path, dir, text, len, e) : -1;
+  const char *const in[] = {ed->path};
+  int rc = text ? bd_out_write(path, text, len, in, 1, e) : -1;
   free(text);
   free(dir);
   free(out_dir);

@@ -101,15 +101,16 @@ int pr_edit_unique_name(pr_edit *ed, const char *stem, char *buf, size_t n);
  * after the root element are dropped. */
 char *pr_edit_text(pr_edit *ed, size_t *len, bd_err *e);
 
-/* Write the document to path atomically: a temporary file beside it (path.tmp.XXXXXX), written,
- * fsync'd, renamed over path (the directory is then fsync'd); on any error nothing is left.
+/* Write the document to path through bd_out.h: a regular file atomically (a temporary beside
+ * it, TARGET.tmp.XXXXXX, written, fsync'd, renamed over it, the directory then fsync'd; on any
+ * error nothing is left); a symlink is written through to its target (the link stays); a
+ * device or FIFO is written in place, "-" to standard output.
  * Refused (error, nothing written): path is the opened file, or any existing file with its
  * device and inode (a hard link, or a symlink to it), or the file that is there now under the
- * opened name; a directory; an existing file that is not a regular file. An existing symlink
- * to another file is replaced by the new file (rename), its target left alone.
+ * opened name; a directory.
  *
- * Relative paths in a diagram resolve from its own directory. When path's directory is not the
- * input's (by realpath), these are rewritten so they name the same files from the new place:
+ * Relative paths in a diagram resolve from its own directory. When the directory of the file
+ * written (path's target; "-": the working directory) is not the input's (by realpath), these are rewritten so they name the same files from the new place:
  *  - the src="..." of every <subsystem> in the file, when relative and naming an existing file;
  *  - the value="..." of every <param> in the file (at the root, in blocks and subsystem
  *    instances, in inline subsystems), when it is relative, is not a number, contains '/' or

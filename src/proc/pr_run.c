@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "bd_netlist.h"
+#include "bd_tmp.h"
 
 /* The test meter's inputs the procedures read (blocks/powertrain/test_meter.c). */
 enum { TM_VT, TM_V, TM_X, TM_FUEL, TM_GEAR, TM_WENG, TM_TENG, TM_N };
@@ -325,10 +326,12 @@ static int perf_trace(char *buf, size_t n, bd_err *e) {
   int fd = mkstemp(buf);
   if (fd < 0) return bd_err_set(e, buf, 0, "cannot create the performance trace: %s",
                                 strerror(errno));
+  bd_tmp_add(buf, 0); /* removed on signals too */
   FILE *f = fdopen(fd, "w");
   if (!f) {
     close(fd);
     unlink(buf);
+    bd_tmp_remove(buf);
     return bd_err_set(e, buf, 0, "cannot write the performance trace: %s", strerror(errno));
   }
   fprintf(f, "# alphasim performance run: at rest until 0 s, then a target no vehicle follows\n"
@@ -336,6 +339,7 @@ static int perf_trace(char *buf, size_t n, bd_err *e) {
           PR_PERF_TARGET_MPH);
   if (fclose(f) != 0) {
     unlink(buf);
+    bd_tmp_remove(buf);
     return bd_err_set(e, buf, 0, "cannot write the performance trace");
   }
   return 0;
@@ -346,6 +350,7 @@ static int run_perf(const pr_vehicle *v, const pr_opts *o, pr_test_result *r, bd
   if (perf_trace(path, sizeof path, e)) return -1;
   pr_model *pm = pr_model_load(v, path, PR_PERF_MAX_S, e);
   unlink(path); /* the timeseries block read it at load */
+  bd_tmp_remove(path);
   if (!pm) return -1;
   int rc = -1;
   char *series = NULL;

@@ -3,17 +3,16 @@
  * in the Argonne D3 layout (Time[s], Eng_FuelFlow_Direct_DI[ccps], Dyno_Spd[mph]). */
 #include "pr_synth.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
 #include "bd_netlist.h"
+#include "bd_out.h"
 #include "pr_cycle.h"
 #include "pr_edit.h"
 #include "pr_run.h"
@@ -89,9 +88,8 @@ static double reading(const pr_trace *tr, double t, double lag, double win) {
 
 int pr_synth_run(const pr_synth_opts *o, const char *out, pr_synth_result *r, bd_err *e) {
   memset(r, 0, sizeof *r);
-  if (bd_same_file(out, o->vehicle) || bd_same_file(out, o->cycle))
-    return bd_err_set(e, out, 0, "-o names an input of this command; write the test to a new "
-                      "file");
+  const char *const inputs[] = {o->vehicle, o->cycle};
+  if (bd_out_check(out, inputs, 2, e)) return -1;
   if (!(o->lag_s >= 0 && o->lag_s + o->window_s <= 4.5))
     return bd_err_set(e, "command line", 0, "--lag and --window must be >= 0 with lag + window "
                       "<= 4.5 s (the run starts 5 s before the cycle)");
@@ -109,8 +107,8 @@ int pr_synth_run(const pr_synth_opts *o, const char *out, pr_synth_result *r, bd
   if (!text) return -1;
   pr_run with = {0}, base = {0};
   int rc = -1;
+  bd_out *w = NULL;
   FILE *f = NULL;
-  char tmp[4200] = "";
   gsl_rng *rng = NULL;
   if (simulate(o, text, len, soak, end, &with, e) || simulate(o, NULL, 0, 0, end, &base, e))
     goto done;
@@ -125,13 +123,8 @@ int pr_synth_run(const pr_synth_opts *o, const char *out, pr_synth_result *r, bd
     goto done;
   }
   gsl_rng_set(rng, o->seed);
-  snprintf(tmp, sizeof tmp, "%s.part-%ld", out, (long)getpid());
-  f = fopen(tmp, "w");
-  if (!f) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    tmp[0] = '\0';
-    goto done;
-  }
+  if (!(w = bd_out_open(out, inputs, 2, e))) goto done;
+  f = bd_out_file(w);
   fprintf(f, "Time[s],Eng_FuelFlow_Direct_DI[ccps],Dyno_Spd[mph]%s\n",
           o->channels ? ",Eng_Spd[rpm],Gear" : "");
   const double g_per_cc = pr_fuel_density_kg_per_m3(o->fuel) * 1e-3;
@@ -169,21 +162,10 @@ int pr_synth_run(const pr_synth_opts *o, const char *out, pr_synth_result *r, bd
     prev = cc;
     r->rows++;
   }
-  if (fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  fclose(f);
-  f = NULL;
-  if (rename(tmp, out) != 0) {
-    bd_err_set(e, out, 0, "cannot write: %s", strerror(errno));
-    goto done;
-  }
-  tmp[0] = '\0';
-  rc = 0;
+  rc = bd_out_commit(w, e);
+  w = NULL;
 done:
-  if (f) fclose(f);
-  if (tmp[0]) unlink(tmp);
+  bd_out_abort(w);
   gsl_rng_free(rng);
   pr_run_free(&with);
   pr_run_free(&base);

@@ -133,10 +133,10 @@ bad "bad --phases" "phases" "$car" "$m/good.csv" --phases "a:5-2" --data "$data"
 bad "a vehicle without attach ports" "toy_vehicle.xml.*attach" "$top_srcdir/tests/proc/toy_vehicle.xml" \
   "$m/good.csv" --data "$data" -o "$tmp/out.xml"
 cp "$car" "$tmp/keep.xml"
-bad "-o is the vehicle" "-o names an input" "$car" "$m/good.csv" --data "$data" -o "$car"
+bad "-o is the vehicle" "an input of this command" "$car" "$m/good.csv" --data "$data" -o "$car"
 ln -s "$car" "$tmp/link.xml"
-bad "-o is the vehicle through a link" "-o names an input" "$car" "$m/good.csv" --data "$data" -o "$tmp/link.xml"
-bad "-o is the measured test" "-o names an input" "$car" "$m/good.csv" --data "$data" -o "$m/good.csv"
+bad "-o is the vehicle through a link" "an input of this command" "$car" "$m/good.csv" --data "$data" -o "$tmp/link.xml"
+bad "-o is the measured test" "an input of this command" "$car" "$m/good.csv" --data "$data" -o "$m/good.csv"
 cmp -s "$car" "$tmp/keep.xml" && [ "$(head -n 1 "$m/good.csv")" = 'Time[s],Eng_FuelFlow_Direct_DI[ccps],Dyno_Spd[mph]' ] \
   && ok "no input overwritten" || fail "an input was overwritten"
 "$ALPHASIM" synth "$car" --data "$data" --cycle "$cyc" -q -o "$car" 2>"$tmp/e"

@@ -101,7 +101,8 @@ if run ring 2 "$D/ring.xml" -o "$T/ring.dot"; then
   has "$e" "ring.xml:4: algebraic loop through 2 blocks" "loop error message"
   has "$e" "a (" "loop message names block a"
   has "$e" "b (" "loop message names block b"
-  [ "$(wc -l <"$e")" -eq 1 ] || fail "loop error is not one line: $(cat "$e")"
+  [ "$(head -1 "$e")" = "wrote $T/ring.dot" ] || fail "the picture is not announced first: $(cat "$e")"
+  [ "$(grep -vc '^wrote ' "$e")" -eq 1 ] || fail "loop error is not one line: $(cat "$e")"
   if [ -s "$T/ring.dot" ]; then
     node_line "$T/ring.dot" a | grep -qF "$LOOP" || fail "loop colour on block 'a'"
     node_line "$T/ring.dot" b | grep -qF "$LOOP" || fail "loop colour on block 'b'"

@@ -56,7 +56,8 @@ has "$tmp/err" "unknown subcommand 'frobnicate'"
 expect 0 "build" "$ALPHASIM" map build "$pts" -o "$tmp/map.csv" $geom
 has "$tmp/out" "269 points on 15 speed lines (774-6510 rpm); fuel tier2_cert, LHV 42.67 MJ/kg"
 has "$tmp/out" "fit at the measured points: RMS"
-has "$tmp/out" "wrote $tmp/map.csv: 61 speeds x"
+has "$tmp/out" "map $tmp/map.csv: 61 speeds x"
+has "$tmp/err" "wrote $tmp/map.csv"
 head -1 "$tmp/map.csv" | grep -q '^# alphasim engine map: built by' && ok || fail "comment header"
 has "$tmp/map.csv" "# fit at the 269 measured points (map minus measured, bilinear on the grid): RMS"
 has "$tmp/map.csv" "# displacement_L=2.487 cylinders=4 fuel=tier2_cert lhv_MJ_per_kg=42.668"
@@ -82,7 +83,7 @@ awk -F, '!/^#/ && $1 != "speed[rpm]" { if (min == "" || $2 < min) min = $2; if (
 expect 0 "build options" "$ALPHASIM" map build "$pts" -o "$tmp/map3.csv" $geom --speed-step 250 \
   --torque-step 10 --idle-speed 700 --max-speed 7000 --fuels "$top_srcdir/data/fuels.csv" \
   --fuel cfr_appendix_ii --ct-manifold-pressure 25 --fit-points 3
-has "$tmp/out" "wrote $tmp/map3.csv: 27 speeds x"
+has "$tmp/out" "map $tmp/map3.csv: 27 speeds x"
 has "$tmp/map3.csv" "--speed-step 250 --torque-step 10 --idle-speed 700 --max-speed 7000"
 has "$tmp/map3.csv" "fuel=cfr_appendix_ii"
 [ "$(grep -v '^#' "$tmp/map3.csv" | tail -1 | cut -d, -f1)" = 7200 ] && ok || fail "last speed 7200"

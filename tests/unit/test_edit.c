@@ -684,10 +684,11 @@ static void test_one_line(void) {
     CHECK(!strcmp(ns->root->params[2].value, note));
   }
   bd_nl_free(ns);
-  /* not over something that is not a regular file */
+  /* a device is written in place, not replaced by a regular file */
   bd_err de = {0};
-  CHECK(pr_edit_write(ed, "/dev/null", &de) == -1);
-  CHECK_HAS(de.msg, "/dev/null: cannot write: not a regular file");
+  struct stat dn;
+  CHECK(pr_edit_write(ed, "/dev/null", &de) == 0);
+  CHECK(stat("/dev/null", &dn) == 0 && S_ISCHR(dn.st_mode));
   pr_edit_free(ed);
 }
 
