@@ -309,6 +309,7 @@ script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
+script_tests += tests/scripts/test_output_safety.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)

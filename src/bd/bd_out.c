@@ -173,14 +173,13 @@ bd_out *bd_out_open(const char *path, const char *const *inputs, int n, bd_err *
       o->tmp = NULL;
       goto oom;
     }
-    fd = mkostemp(o->tmp, O_CLOEXEC);
+    fd = bd_tmp_mkstemp(o->tmp);
     if (fd < 0) {
       bd_err_set(e, path, 0, "cannot write: %s", strerror(errno));
       free(o->tmp);
       o->tmp = NULL;
       goto fail;
     }
-    bd_tmp_add(o->tmp, 0);
     /* mkstemp makes 0600 files: the replaced file's permissions, else the umask's */
     if (fchmod(fd, exists ? st.st_mode & 07777 : new_mode()) != 0) { /* not fatal */
     }

@@ -4,6 +4,7 @@
 
 #include <assert.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
@@ -94,6 +95,38 @@ int bd_tmp_add(const char *path, int dir) {
   }
   pthread_mutex_unlock(&lock);
   return rc;
+}
+
+void bd_tmp_block(sigset_t *old) {
+  pthread_once(&once, install);
+  sigset_t set;
+  sigemptyset(&set);
+  for (size_t i = 0; i < sizeof signals / sizeof signals[0]; i++) sigaddset(&set, signals[i]);
+  pthread_sigmask(SIG_BLOCK, &set, old);
+}
+
+void bd_tmp_unblock(const sigset_t *old) { pthread_sigmask(SIG_SETMASK, old, NULL); }
+
+int bd_tmp_mkstemp(char *templ) {
+  sigset_t old;
+  bd_tmp_block(&old);
+  const int fd = mkostemp(templ, O_CLOEXEC);
+  const int err = errno;
+  if (fd >= 0) bd_tmp_add(templ, 0);
+  bd_tmp_unblock(&old);
+  errno = err;
+  return fd;
+}
+
+char *bd_tmp_mkdtemp(char *templ) {
+  sigset_t old;
+  bd_tmp_block(&old);
+  char *d = mkdtemp(templ);
+  const int err = errno;
+  if (d) bd_tmp_add(templ, 1);
+  bd_tmp_unblock(&old);
+  errno = err;
+  return d;
 }
 
 void bd_tmp_remove(const char *path) {

@@ -114,14 +114,13 @@ pl_plot *pl_open(const char *out, int width, int height, bd_err *e) {
     p->dir = NULL;
     goto oom;
   }
-  if (!mkdtemp(p->dir)) {
+  if (!bd_tmp_mkdtemp(p->dir)) {
     bd_err_set(e, out, 0, "cannot make a temporary directory for gnuplot: %s", strerror(errno));
     free(p->dir);
     p->dir = NULL;
     pl_close(p);
     return NULL;
   }
-  bd_tmp_add(p->dir, 1);
   p->script = open_memstream(&p->body, &p->bodylen);
   if (!p->script) goto oom;
   return p;
@@ -228,12 +227,21 @@ int pl_run(pl_plot *p, bd_err *e) {
   posix_spawn_file_actions_addopen(&fa, 2, msgs, O_WRONLY | O_CREAT | O_TRUNC, 0600);
   char *argv[] = {(char *)"gnuplot", script, NULL};
   pid_t pid;
-  int st = posix_spawn(&pid, p->gnuplot, &fa, NULL, argv, environ);
+  /* registered before a signal can end us: the handler kills it before removing its files */
+  sigset_t old;
+  bd_tmp_block(&old);
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  posix_spawnattr_setsigmask(&at, &old);
+  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK);
+  int st = posix_spawn(&pid, p->gnuplot, &fa, &at, argv, environ);
+  if (!st) bd_tmp_add_child(pid);
+  bd_tmp_unblock(&old);
+  posix_spawnattr_destroy(&at);
   posix_spawn_file_actions_destroy(&fa);
   if (st)
     return bd_err_set(e, p->out, 0, "cannot run gnuplot (%s: %s); install the Debian package "
                       "gnuplot-nox, or name the program in %s", gp, strerror(st), PL_GNUPLOT_ENV);
-  bd_tmp_add_child(pid); /* a signal kills it before its directory is removed */
   int status;
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) {

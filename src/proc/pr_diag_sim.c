@@ -133,12 +133,11 @@ int dg_files_read(pr_diag *D, bd_err *e) {
   const pr_diag_opts *o = &D->o;
   const char *tmp = getenv("TMPDIR");
   snprintf(D->tmpdir, sizeof D->tmpdir, "%s/alphasim-diagnose-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-  if (!mkdtemp(D->tmpdir)) {
+  if (!bd_tmp_mkdtemp(D->tmpdir)) {
     int err = errno;
     D->tmpdir[0] = '\0';
     return bd_err_set(e, NULL, 0, "cannot create a temporary directory: %s", strerror(err));
   }
-  bd_tmp_add(D->tmpdir, 1);
   for (int k = 0; k < o->nfiles + o->nvalidate; k++) {
     const int val = k >= o->nfiles;
     const char *path = val ? o->validate[k - o->nfiles] : o->files[k];

@@ -323,10 +323,9 @@ static char *join(const char *dir, const char *file) {
 static int perf_trace(char *buf, size_t n, bd_err *e) {
   const char *tmp = getenv("TMPDIR");
   snprintf(buf, n, "%s/alphasim-perf-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-  int fd = mkstemp(buf);
+  int fd = bd_tmp_mkstemp(buf); /* removed on signals too */
   if (fd < 0) return bd_err_set(e, buf, 0, "cannot create the performance trace: %s",
                                 strerror(errno));
-  bd_tmp_add(buf, 0); /* removed on signals too */
   FILE *f = fdopen(fd, "w");
   if (!f) {
     close(fd);
