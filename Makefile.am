@@ -275,6 +275,7 @@ error_tests = \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
 	tests/errors/inport_default_unparsable.xml \
+	tests/errors/logging_file_outside.xml \
 	tests/errors/malformed_xml.xml \
 	tests/errors/missing_data_file.xml \
 	tests/errors/missing_param.xml \

@@ -16,7 +16,7 @@ static const char dot_help[] =
     "cluster (with its definition file).\n\n"
     "The format follows the extension of OUT: .svg, .png, .pdf, or .dot/.gv for the DOT text\n"
     "before layout (deterministic; 'dot -Tsvg OUT.dot' draws it). The file is written\n"
-    "atomically: on any error nothing is left behind.\n\n"
+    "atomically: on any error nothing is left behind; never over a file the diagram reads.\n\n"
     "A diagram that loads but does not compile is still drawn: the blocks of an algebraic\n"
     "loop are outlined in red (and the wires that close it), unconnected inputs are red\n"
     "ports. The picture is written, then the error is printed and the exit status is 2.\n"
@@ -28,7 +28,8 @@ static const char dot_help[] =
     "      --flat             no clusters; block labels carry the full path\n"
     "  -s, --set NAME=VALUE   override a top-level <param> (as for 'alphasim run')\n"
     "  -h, --help             this text\n\n"
-    "Exit status: 0 drawn, 2 an error (usage, load, or a drawn diagram that does not compile).\n";
+    "Exit status: 0 drawn, 2 an error (usage, load, a picture that cannot be written, or a\n"
+    "drawn diagram that does not compile).\n";
 
 int cmd_dot(int argc, char **argv) {
   static const struct option lo[] = {{"output", required_argument, NULL, 'o'},

@@ -368,6 +368,8 @@ static int map_plot(int argc, char **argv) {
     if (refused) return refused;
   }
   bd_err e = {0};
+  char gp[4096];
+  if (pl_gnuplot_find(out, gp, sizeof gp, &e)) return cli_error(&e); /* before reading */
   en_map *m = NULL;
   en_points *p = NULL;
   pl_plot *pl = NULL;

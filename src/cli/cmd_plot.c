@@ -251,6 +251,8 @@ int cmd_plot(int argc, char **argv) {
     if (refused) goto out;
   }
   bd_err e = {0};
+  char gp[4096];
+  if (pl_gnuplot_find(out, gp, sizeof gp, &e)) goto fail; /* before reading anything */
   if (!(c = bd_csv_read(result, &e))) goto fail;
   const char *kn = kind_names[kind];
   char base[256], tb[512], path[4096], q[4096], ul[64];

@@ -192,7 +192,7 @@ wait_for() {
 }
 cat >"$tmp/long.xml" <<'XML'
 <diagram name="long" format="1">
-  <solver step="0.01" stop="5e6"/>
+  <solver step="0.01" stop="9e5"/>  <!-- 9e7 steps: within the step budget, seconds long -->
   <block name="c" type="constant"><param name="value" value="1"/></block>
   <block name="i" type="integrator"/>
   <wire from="c" to="i"/>
