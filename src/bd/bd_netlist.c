@@ -682,10 +682,3 @@ void bd_nl_free(bd_nl_set *s) {
   free(s->files);
   free(s);
 }
-
-int bd_same_file(const char *a, const char *b) {
-  if (!strcmp(a, b)) return 1;
-  struct stat sa, sb;
-  if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
-  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-}

@@ -126,8 +126,4 @@ int bd_nl_validate(xmlDocPtr doc, const char *file, bd_err *e);
  * Absolute paths are returned as they are. Returns a malloc'd string. */
 char *bd_path_join(const char *base, const char *rel);
 
-/* Nonzero when paths a and b name the same existing file (device and inode: also through a
- * link), or are the same text. For commands that must never write over their inputs. */
-int bd_same_file(const char *a, const char *b);
-
 #endif

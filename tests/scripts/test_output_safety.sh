@@ -288,13 +288,15 @@ for c in "run -q $m" "dot $m" "map build $pts --displacement 2.487 --cylinders 4
   [ $st -eq 2 ] && grep -q "cannot write: No space left on device" "$tmp/err" && [ -L "$o" ] &&
     ok "${c%% *} on a full disk: exit 2" || fail "${c%% *} on a full disk: exit $st: $(cat "$tmp/err")"
 done
-# a regular file beyond the file size limit (EFBIG): Graphviz's writer used to exit(1)
-(trap '' XFSZ; ulimit -f 4; exec "$ALPHASIM" dot "$camry" -o "$tmp/w/big.svg") >/dev/null 2>"$tmp/err"
+# a regular file beyond the file size limit (EFBIG): Graphviz's writer used to exit(1). The
+# limit would also cut a sanitizer build's leak check short (its symbolizer), so that is off.
+nolsan="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+(trap '' XFSZ; ulimit -f 4; exec env "$nolsan" "$ALPHASIM" dot "$camry" -o "$tmp/w/big.svg") >/dev/null 2>"$tmp/err"
 st=$?
 [ $st -eq 2 ] && grep -q 'big.svg: cannot write: File too large' "$tmp/err" && [ ! -e "$tmp/w/big.svg" ] &&
   ! ls "$tmp/w" | grep -q '\.tmp\.' && ok "dot beyond the file size limit: exit 2, nothing left" ||
   fail "dot beyond the file size limit: exit $st: $(cat "$tmp/err"; ls "$tmp/w")"
-(trap '' XFSZ; ulimit -f 4; exec "$ALPHASIM" run -q "$camry" -o "$tmp/w/big.csv" --stop 100) >/dev/null 2>"$tmp/err"
+(trap '' XFSZ; ulimit -f 4; exec env "$nolsan" "$ALPHASIM" run -q "$camry" -o "$tmp/w/big.csv" --stop 100) >/dev/null 2>"$tmp/err"
 st=$?
 [ $st -eq 2 ] && grep -q 'big.csv: cannot write: File too large' "$tmp/err" && [ ! -e "$tmp/w/big.csv" ] &&
   ! ls "$tmp/w" | grep -q '\.tmp\.' && ok "run beyond the file size limit: exit 2, nothing left" ||
