@@ -34,6 +34,10 @@ libalphasim_a_SOURCES = \
 	src/bd/bd_compile.c \
 	src/bd/bd_sim.c \
 	src/bd/bd_log.c \
+	src/bd/bd_out.c \
+	src/bd/bd_out.h \
+	src/bd/bd_tmp.c \
+	src/bd/bd_tmp.h \
 	src/bd/bd_model.c \
 	src/bd/bd_dot.c \
 	src/bd/bd_dot.h \
@@ -277,6 +281,7 @@ error_tests = \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
 	tests/errors/inport_default_unparsable.xml \
+	tests/errors/logging_file_outside.xml \
 	tests/errors/malformed_xml.xml \
 	tests/errors/missing_data_file.xml \
 	tests/errors/missing_param.xml \
@@ -314,6 +319,7 @@ script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
 script_tests += tests/scripts/test_limits.sh
+script_tests += tests/scripts/test_output_safety.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)

@@ -110,6 +110,9 @@ struct bd_model {
   int nlogs;
   long decimation;
   char *output;                 /* CSV path or NULL */
+  const char *output_from;      /* the diagram whose <logging file> named output (kept inside
+                                   its directory), NULL when the caller chose it */
+  int output_line;              /* the line of that <logging> */
 
   bd_stats stats;
   bd_observer observer;         /* called after each major output pass, or NULL */
