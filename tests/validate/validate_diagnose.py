@@ -4,7 +4,8 @@ effect alone on each cycle that exercises it (named first, total-fuel error cut 
 effects at once, noise only (nothing added in at least 19 of 20 seeds), and an effect outside the
 library (a fuel-meter drift: nothing forced into a wrong effect). Writes a Markdown report.
 
-usage: validate_diagnose.py ALPHASIM VEHICLE DATA_DIR OUT_DIR [--quick] [--only EFFECT]
+usage: validate_diagnose.py ALPHASIM VEHICLE DATA_DIR OUT_DIR [--quick] [--only EFFECT|pairs]
+(--only: that effect's single tests, or only the pairs)
 """
 import json
 import os
@@ -155,7 +156,7 @@ def main():
                 first, ", ".join(x["effect"] for x in d["added"][1:]) or "-", b, a, 100 * cut,
                 d["_wall_s"], "yes" if ok else "**no**"))
             print(lines[-1], flush=True)
-    if not only:
+    if not only or only == "pairs":
         for e1, e2, cycle in PAIRS[: 1 if quick else None]:
             seed += 1
             chain = chain_draw()
@@ -168,10 +169,12 @@ def main():
             names = [x["effect"] for x in d["added"]]
             ok = e1 in names and e2 in names
             pairs.append(ok)
-            lines.append("| %s + %s | %s | | %+.2f %% | %s | | %+.2f %% | %+.2f %% | | %.0f s | %s |" % (
-                e1, e2, cycle, pct, ", ".join(names) or "-", d["before"]["fuel_error_pct"],
+            lines.append("| %s + %s | %s | %s | %+.2f %% | %s | | %+.2f %% | %+.2f %% | | %.0f s | %s |" % (
+                e1, e2, cycle, "; ".join(", ".join("%s=%s" % kv for kv in p.items()) for p in (p1, p2)),
+                pct, ", ".join(names) or "-", d["before"]["fuel_error_pct"],
                 d["after"]["fuel_error_pct"], d["_wall_s"], "yes" if ok else "**no**"))
             print(lines[-1], flush=True)
+    if not only:
         for k in range(4 if quick else 20):
             seed += 1
             chain = chain_draw()
@@ -199,8 +202,10 @@ def main():
                 drift, cycle, ", ".join(names) or "-", d["before"]["fuel_error_pct"],
                 d["after"]["fuel_error_pct"], d["unexplained_pct"], d["_wall_s"], "yes" if ok else "**no**"))
             print(lines[-1], flush=True)
-    share = sum(single) / len(single) if single else 1
-    floors = [("single effects named first with >= 75 % error cut", "%d of %d (%.0f %%)" % (sum(single), len(single), 100 * share), share >= 0.9)]
+    floors = []
+    if single:
+        share = sum(single) / len(single)
+        floors.append(("single effects named first with >= 75 % error cut", "%d of %d (%.0f %%)" % (sum(single), len(single), 100 * share), share >= 0.9))
     if pairs:
         floors.append(("two effects at once: both found", "%d of %d" % (sum(pairs), len(pairs)), all(pairs)))
     if nulls:
