@@ -268,6 +268,7 @@ error_tests = \
 	tests/errors/effect_filter_below_step.xml \
 	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
+	tests/errors/engine_map_negative_fuel.xml \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
 	tests/errors/inport_default_unparsable.xml \

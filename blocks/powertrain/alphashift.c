@@ -98,7 +98,7 @@ static int data_err(const bd_block *b, bd_err *e, const bd_err *sub) {
 /* The fuel map and WOT curve of the engine data file (the engine block's reader; no CT needed). */
 static int read_map(bd_block *b, as_data *d, bd_err *e) {
   bd_err sub = {0};
-  d->map = bk_engine_map_read(bd_string(b, P_MAP), BK_MAP_CT_OPTIONAL, &sub);
+  d->map = bk_engine_map_read(bd_string(b, P_MAP), BK_MAP_CT_OPTIONAL, 0, &sub);
   if (!d->map) return data_err(b, e, &sub);
   d->fuel = d->map->fuel;
   d->wot = d->map->wot;

@@ -369,12 +369,12 @@ static int configure(bd_block *b, bd_err *e) {
   if (!d) return bd_block_err(b, e, "out of memory");
   b->data = d; /* destroy() frees it, also when configure fails */
   bd_err sub = {0};
-  d->map = bk_engine_map_read(bd_string(b, P_MAP), BK_MAP_ENVELOPE, &sub);
+  d->map = bk_engine_map_read(bd_string(b, P_MAP), BK_MAP_ENVELOPE, bd_real(b, P_LHV), &sub);
   if (!d->map) return data_err(b, e, &sub);
   if (bk_engine_map_scale(d->map, bd_real(b, P_SCALE)))
     return bd_param_err(b, P_SCALE, e, "must be > 0 and finite");
   if (bd_string(b, P_MAP_CDA)) {
-    d->cda = bk_engine_map_read(bd_string(b, P_MAP_CDA), 0, &sub);
+    d->cda = bk_engine_map_read(bd_string(b, P_MAP_CDA), 0, bd_real(b, P_LHV), &sub);
     if (!d->cda) return data_err(b, e, &sub);
     bk_engine_map_scale(d->cda, bd_real(b, P_SCALE)); /* checked on the main map */
     if (d->map->lhv > 0 && d->cda->lhv > 0 &&

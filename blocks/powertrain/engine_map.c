@@ -1,6 +1,7 @@
 /* engine_map.c: read and check an engine data file into bk_tables (fuel map, WOT, CT). */
 #include "engine_map.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -98,6 +99,49 @@ static int unit_column(const bd_csv *c, const char *name, const char *unit, cons
   return col;
 }
 
+int bk_engine_map_check(const bd_csv *c, const int *col, double lhv, bd_err *e) {
+  static const struct {
+    const char *what; /* for the message */
+    double lo, hi;    /* SI range */
+  } lim[BK_MAP_NCOL] = {
+      [BK_MAP_SPEED] = {"a speed", 0, BK_MAP_MAX_SPEED},
+      [BK_MAP_TORQUE] = {"a torque", -BK_MAP_MAX_TORQUE, BK_MAP_MAX_TORQUE},
+      [BK_MAP_FUEL] = {"a fuel rate", 0, BK_MAP_MAX_FUEL},
+      [BK_MAP_WOT] = {"a torque", -BK_MAP_MAX_TORQUE, BK_MAP_MAX_TORQUE},
+      [BK_MAP_CT] = {"a torque", -BK_MAP_MAX_TORQUE, BK_MAP_MAX_TORQUE},
+  };
+  assert(c && col);
+  for (int k = 0; k < BK_MAP_NCOL; k++)
+    if (col[k] >= 0 && bd_csv_check_numeric(c, col[k], e)) return -1;
+  for (int r = 0; r < c->nrows; r++) {
+    for (int k = 0; k < BK_MAP_NCOL; k++) {
+      if (col[k] < 0) continue;
+      const double v = bd_csv_at(c, r, col[k]);
+      if (v >= lim[k].lo && v <= lim[k].hi) continue;
+      const bd_unit *u = &c->unit[col[k]];
+      return bd_err_set(e, c->file, c->line[r],
+                        "column %d (%s): %.10g is out of range (%s must be in %.10g..%.10g)",
+                        col[k] + 1, c->header[col[k]], bd_unit_from_si(u, v), lim[k].what,
+                        bd_unit_from_si(u, lim[k].lo), bd_unit_from_si(u, lim[k].hi));
+    }
+    const double w = bd_csv_at(c, r, col[BK_MAP_SPEED]), T = bd_csv_at(c, r, col[BK_MAP_TORQUE]),
+                 f = bd_csv_at(c, r, col[BK_MAP_FUEL]);
+    if (lhv > 0 && T > 0 && w > 0 && !(T * w <= BK_MAP_MAX_BTE * f * lhv)) {
+      const int cf = col[BK_MAP_FUEL];
+      return bd_err_set(e, c->file, c->line[r],
+                        "column %d (%s): %.10g at %s=%.10g, %s=%.10g is a brake efficiency of "
+                        "%.3g %% (above %g %% with lhv %.6g MJ/kg): too little fuel",
+                        cf + 1, c->header[cf], bd_unit_from_si(&c->unit[cf], f),
+                        c->header[col[BK_MAP_SPEED]],
+                        bd_unit_from_si(&c->unit[col[BK_MAP_SPEED]], w),
+                        c->header[col[BK_MAP_TORQUE]],
+                        bd_unit_from_si(&c->unit[col[BK_MAP_TORQUE]], T),
+                        f > 0 ? 100 * T * w / (f * lhv) : INFINITY, 100 * BK_MAP_MAX_BTE, lhv / 1e6);
+    }
+  }
+  return 0;
+}
+
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;
@@ -138,7 +182,7 @@ static bk_table *speed_curve(const bd_csv *c, const bk_table *fuel, int cs, int 
   return t;
 }
 
-bk_engine_map *bk_engine_map_read(const char *path, unsigned flags, bd_err *e) {
+bk_engine_map *bk_engine_map_read(const char *path, unsigned flags, double lhv, bd_err *e) {
   const int envelope = (flags & BK_MAP_ENVELOPE) != 0;
   bk_engine_map *m = calloc(1, sizeof *m);
   bd_csv *c = NULL;
@@ -149,14 +193,16 @@ bk_engine_map *bk_engine_map_read(const char *path, unsigned flags, bd_err *e) {
   }
   c = bd_csv_read(path, e);
   if (!c || read_comments(m, path, e)) goto fail;
-  int col[5];
+  int col[BK_MAP_NCOL];
   if ((col[0] = unit_column(c, "speed", "rpm", "angular speed", e)) < 0 ||
       (col[1] = unit_column(c, "torque", "N*m", "torque", e)) < 0 ||
       (col[2] = unit_column(c, "fuel", "g/s", "mass flow", e)) < 0 ||
       (col[3] = unit_column(c, "wot", "N*m", "torque", e)) < 0)
     goto fail;
   const int has_ct = !(flags & BK_MAP_CT_OPTIONAL) || bd_csv_find(c, "ct") >= 0;
+  col[4] = -1;
   if (has_ct && (col[4] = unit_column(c, "ct", "N*m", "torque", e)) < 0) goto fail;
+  if (bk_engine_map_check(c, col, lhv > 0 ? lhv : m->lhv, e)) goto fail;
   m->fuel = bk_table_from_csv(c, col, 2, e);
   if (!m->fuel) goto fail;
   const bk_table *F = m->fuel;

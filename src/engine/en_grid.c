@@ -9,10 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <gsl/gsl_sort.h>
-
-#include "bd_csv.h"
 #include "en_map.h"
+#include "powertrain/engine_map.h"
 
 #define MAX_GRID_POINTS 1000000L /* a finer grid is certainly a mistake in the steps */
 
@@ -214,7 +212,8 @@ int en_map_write(const en_map *m, const char *comment, const char *path, bd_err 
   return 0;
 }
 
-/* Metadata words "key=value" in the '#' lines of the file. */
+/* The metadata words "cylinders=N" and "fuel=NAME" in the '#' lines of the file (the
+ * engine's reader gives the lhv and displacement). */
 static void read_meta(const char *path, en_map *m) {
   FILE *f = fopen(path, "r");
   if (!f) return;
@@ -226,139 +225,36 @@ static void read_meta(const char *path, en_map *m) {
     if (*p == '\0' || *p == '\n' || *p == '\r') continue;
     if (*p != '#') break; /* the header: no more comments */
     for (char *tok = strtok(line + (p - line) + 1, " \t\r\n"); tok; tok = strtok(NULL, " \t\r\n")) {
-      if (!strncmp(tok, "displacement_L=", 15))
-        m->displacement = strtod(tok + 15, NULL) * 1e-3;
-      else if (!strncmp(tok, "cylinders=", 10))
+      if (!strncmp(tok, "cylinders=", 10))
         m->cylinders = atoi(tok + 10);
       else if (!strncmp(tok, "fuel=", 5))
         snprintf(m->fuel_name, sizeof m->fuel_name, "%s", tok + 5);
-      else if (!strncmp(tok, "lhv_MJ_per_kg=", 14))
-        m->lhv = strtod(tok + 14, NULL) * 1e6;
     }
   }
   free(line);
   fclose(f);
 }
 
-/* Index of v in the sorted distinct values x[0..n-1] (present by construction). */
-static int find_bp(const double *x, int n, double v) {
-  int lo = 0, hi = n - 1;
-  while (lo < hi) {
-    int mid = (lo + hi) / 2;
-    if (x[mid] < v)
-      lo = mid + 1;
-    else
-      hi = mid;
-  }
-  assert(x[lo] == v);
-  return lo;
-}
-
-/* Sorted distinct values of column col of c into a new array; their count in *n. */
-static double *distinct(const bd_csv *c, int col, int *n) {
-  double *x = malloc(sizeof(double) * (size_t)c->nrows);
-  if (!x) return NULL;
-  for (int r = 0; r < c->nrows; r++) x[r] = bd_csv_at(c, r, col);
-  gsl_sort(x, 1, (size_t)c->nrows);
-  int m = 0;
-  for (int r = 0; r < c->nrows; r++)
-    if (m == 0 || x[r] != x[m - 1]) x[m++] = x[r];
-  *n = m;
-  return x;
-}
-
 en_map *en_map_read(const char *path, bd_err *e) {
-  static const struct {
-    const char *name;
-    signed char dim[3];
-    const char *example;
-  } spec[5] = {{"speed", {0, 0, -1}, "speed[rpm]"}, {"torque", {2, 1, -2}, "torque[N*m]"},
-               {"fuel", {0, 1, -1}, "fuel[g/s]"},   {"wot", {2, 1, -2}, "wot[N*m]"},
-               {"ct", {2, 1, -2}, "ct[N*m]"}};
-  bd_csv *c = bd_csv_read(path, e);
-  if (!c) return NULL;
+  /* the engine block's reader and checks: one validation of a map wherever it is read */
+  bk_engine_map *b = bk_engine_map_read(path, BK_MAP_ENVELOPE, 0, e);
+  if (!b) return NULL;
+  const int ns = b->fuel->len[0];
   en_map *m = calloc(1, sizeof *m);
-  double *xs = NULL, *xt = NULL;
-  int *seen = NULL, *wrow = NULL;
-  int col[5], ns = 0, nt = 0;
-  char msg[256];
-  if (!m) goto oom;
-  for (int k = 0; k < 5; k++) {
-    if ((col[k] = bd_csv_column(c, spec[k].name, e)) < 0) goto fail;
-    const signed char *d = c->unit[col[k]].dim;
-    if (!c->has_unit[col[k]] || d[0] != spec[k].dim[0] || d[1] != spec[k].dim[1] ||
-        d[2] != spec[k].dim[2] || d[3] || d[4]) {
-      bd_err_set(e, path, c->header_line, "column '%s': give it a unit of the right kind, "
-                 "e.g. %s", c->header[col[k]], spec[k].example);
-      goto fail;
-    }
+  if (!m || !(m->wot = malloc(sizeof(double) * (size_t)ns)) ||
+      !(m->ct = malloc(sizeof(double) * (size_t)ns))) {
+    bd_err_set(e, path, 0, "out of memory");
+    en_map_free(m);
+    bk_engine_map_free(b);
+    return NULL;
   }
-  xs = distinct(c, col[0], &ns);
-  xt = distinct(c, col[1], &nt);
-  if (!xs || !xt) goto oom;
-  if (ns < 2 || nt < 2) {
-    bd_err_set(e, path, c->header_line, "a map needs at least 2 speeds and 2 torques (%d x %d)",
-               ns, nt);
-    goto fail;
-  }
-  if ((long)ns * nt != c->nrows) {
-    bd_err_set(e, path, 0, "incomplete grid: %d rows for %d speeds x %d torques (%ld points)",
-               c->nrows, ns, nt, (long)ns * nt);
-    goto fail;
-  }
-  m->fuel = bk_table_alloc(2, (int[]){ns, nt}, msg, sizeof msg);
-  m->wot = malloc(sizeof(double) * (size_t)ns);
-  m->ct = malloc(sizeof(double) * (size_t)ns);
-  seen = calloc((size_t)ns * (size_t)nt, sizeof(int));
-  wrow = calloc((size_t)ns, sizeof(int));
-  if (!m->fuel || !m->wot || !m->ct || !seen || !wrow) goto oom;
-  memcpy(m->fuel->bp[0], xs, sizeof(double) * (size_t)ns);
-  memcpy(m->fuel->bp[1], xt, sizeof(double) * (size_t)nt);
-  for (int r = 0; r < c->nrows; r++) {
-    const int i = find_bp(xs, ns, bd_csv_at(c, r, col[0]));
-    const int j = find_bp(xt, nt, bd_csv_at(c, r, col[1]));
-    const long k = (long)i * nt + j;
-    if (seen[k]) {
-      bd_err_set(e, path, c->line[r], "grid point given twice (also on line %d)", seen[k]);
-      goto fail;
-    }
-    seen[k] = c->line[r];
-    const double f = bd_csv_at(c, r, col[2]), wot = bd_csv_at(c, r, col[3]),
-                 ct = bd_csv_at(c, r, col[4]);
-    if (!(f >= 0)) {
-      bd_err_set(e, path, c->line[r], "negative fuel flow");
-      goto fail;
-    }
-    m->fuel->v[k] = f;
-    if (!wrow[i]) {
-      if (!(wot > ct)) {
-        bd_err_set(e, path, c->line[r], "the WOT torque is not above the closed-throttle torque");
-        goto fail;
-      }
-      wrow[i] = c->line[r];
-      m->wot[i] = wot;
-      m->ct[i] = ct;
-    } else if (wot != m->wot[i] || ct != m->ct[i]) {
-      bd_err_set(e, path, c->line[r], "wot and ct depend on speed only, but differ from line %d "
-                 "of the same speed", wrow[i]);
-      goto fail;
-    }
-  }
+  memcpy(m->wot, b->wot->v, sizeof(double) * (size_t)ns);
+  memcpy(m->ct, b->ct->v, sizeof(double) * (size_t)ns);
+  m->fuel = b->fuel;
+  b->fuel = NULL;
+  m->displacement = b->displacement;
+  m->lhv = b->lhv;
+  bk_engine_map_free(b);
   read_meta(path, m);
-  free(xs);
-  free(xt);
-  free(seen);
-  free(wrow);
-  bd_csv_free(c);
   return m;
-oom:
-  bd_err_set(e, path, 0, "out of memory");
-fail:
-  free(xs);
-  free(xt);
-  free(seen);
-  free(wrow);
-  bd_csv_free(c);
-  en_map_free(m);
-  return NULL;
 }

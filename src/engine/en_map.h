@@ -180,9 +180,11 @@ double en_map_ct(const en_map *m, double w);
  * Atomic: a temporary file in the same directory, renamed at the end. */
 int en_map_write(const en_map *m, const char *comment, const char *path, bd_err *e);
 
-/* Read a map file (any units in the headers; columns speed, torque, fuel, wot, ct; rows in any
- * order but a complete grid, wot and ct the same on every row of a speed). The metadata comes
- * from "key=value" words in the '#' lines. */
+/* Read a map file with the engine block's reader (bk_engine_map_read with BK_MAP_ENVELOPE:
+ * the same checks, of every cell too, by bk_engine_map_check): any units in the headers;
+ * columns speed, torque, fuel, wot, ct; rows in any order but a complete grid, wot and ct the
+ * same on every row of a speed. The lhv and displacement come from the '#' lines as the engine
+ * reads them, cylinders and fuel from "cylinders=N" and "fuel=NAME" words there. */
 en_map *en_map_read(const char *path, bd_err *e);
 
 /* Fit error of the map at the measured points (map minus measured). */

@@ -182,7 +182,23 @@ has "$tmp/err" "nolhv.csv: the map's header gives no lhv_MJ_per_kg; give --lhv M
 expect 0 "plot with --lhv" "$ALPHASIM" map plot "$tmp/nolhv.csv" -o "$tmp/x.png" --lhv 42.67
 grep -v '^#' "$tmp/map.csv" | sed '5d' >"$tmp/holes.csv"
 expect 2 "plot incomplete map" "$ALPHASIM" map plot "$tmp/holes.csv" -o "$tmp/x.png"
-has "$tmp/err" "holes.csv: incomplete grid"
+has "$tmp/err" "holes.csv:75: incomplete grid"
+# one validation wherever a map is read: a negative fuel cell is refused by map plot and by the
+# engine block with the same message, naming its row and column
+awk -F, -v OFS=, '!/^#/ && ++n == 4 { $3 = -0.5 } { print }' "$tmp/map.csv" >"$tmp/neg.csv"
+negline=$(grep -n ',-0.5,' "$tmp/neg.csv" | cut -d: -f1)
+negmsg="neg.csv:$negline: column 3 (fuel[g/s]): -0.5 is out of range (a fuel rate must be in 0..1000)"
+expect 2 "plot negative fuel" "$ALPHASIM" map plot "$tmp/neg.csv" -o "$tmp/x.png"
+has "$tmp/err" "$negmsg"
+cat >"$tmp/neg.xml" <<EOF
+<diagram format="1"><solver stop="1"/>
+  <block name="eng" type="engine"><param name="map" value="neg.csv"/><param name="J" value="0.2"/></block>
+  <block name="w" type="constant"><param name="value" value="200"/></block>
+  <wire from="w" to="eng.w"/><wire from="w" to="eng.pedal"/>
+</diagram>
+EOF
+expect 2 "engine negative fuel" "$ALPHASIM" check "$tmp/neg.xml"
+has "$tmp/err" "$negmsg"
 expect 2 "plot bad points" "$ALPHASIM" map plot "$tmp/map.csv" --points "$tmp/dup.csv" -o "$tmp/x.png"
 has "$tmp/err" "dup.csv:4: duplicate point"
 

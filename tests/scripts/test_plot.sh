@@ -94,7 +94,7 @@ bad "bad --speed-unit" "--speed-unit 'rpm' is not a unit of speed" "$tmp/run.csv
 bad "no -o" "-o OUT.png|svg is required" "$tmp/run.csv"
 bad "bad extension" "bad.pdf: unknown picture format" "$tmp/run.csv" -o "$tmp/bad.pdf"
 bad "missing file" "no.csv: cannot open data file" "$tmp/no.csv" -o "$tmp/bad.png"
-bad "bad map" "run.csv:1: column 'speed[m/s]': give it a unit of the right kind, e.g. speed[rpm]" "$tmp/run.csv" -o "$tmp/bad.png" -k operating --map "$tmp/run.csv"
+bad "bad map" "run.csv:1: column 'speed[m/s]' needs a unit of angular speed in its header, as in speed[rpm]" "$tmp/run.csv" -o "$tmp/bad.png" -k operating --map "$tmp/run.csv"
 bad "bad size" "--size '10x10': give WIDTHxHEIGHT in pixels" "$tmp/run.csv" -o "$tmp/bad.png" --size 10x10
 ALPHASIM_GNUPLOT="$tmp/none" bad "gnuplot missing" "cannot run gnuplot ($tmp/none: No such file or directory)" "$tmp/run.csv" -o "$tmp/bad.png"
 export ALPHASIM_GNUPLOT="$tmp/gp"

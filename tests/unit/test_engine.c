@@ -12,8 +12,10 @@ static char tmpdir[64];
 /* ---- the synthetic engine ----------------------------------------------------------------- */
 
 static double rpm(double n) { return n * M_PI / 30; }
-/* fuel [kg/s] at n rpm and T N*m: bilinear, so the map's interpolation reproduces it exactly */
-static double F(double n, double T) { return (0.2 + 1e-4 * n + 0.005 * T + 2e-6 * n * T) / 1000; }
+/* fuel [kg/s] at n rpm and T N*m: bilinear, so the map's interpolation reproduces it exactly;
+ * positive on the grid with a brake efficiency of at most about 30 % (the map reader refuses a
+ * negative or too small fuel cell) */
+static double F(double n, double T) { return (0.2 + 6e-4 * n + 0.002 * T + 7e-6 * n * T) / 1000; }
 static double wot(double n) { return 150 + 0.015 * n; }
 static double ct(double n) { return -20 - 0.004 * n; }
 static double Fw(double w, double T) { return F(w * 30 / M_PI, T); }
@@ -610,27 +612,6 @@ static void start_stop(void) {
   ts_free(s);
 }
 
-/* A map whose fuel is negative inside the envelope: the fuel rate stays at 0. */
-static void never_negative(void) {
-  write_file("neg.csv",
-             "# lhv_MJ_per_kg=42.67\n"
-             "speed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
-             "1000,-50,-1,100,-20\n1000,150,1,100,-20\n3000,-50,-1,120,-30\n3000,150,1,120,-30\n");
-  ts_sim *s = ts_load_in(tmpdir,
-                         "<diagram format='1'><solver stop='1'/>"
-                         "<block name='eng' type='engine'><param name='map' value='neg.csv'/>"
-                         "<param name='J' value='0.2'/></block>"
-                         CONST("w", "2000*pi/30") CONST("p", "0.1") WIRE("w", "eng.w")
-                             WIRE("p", "eng.pedal") "</diagram>",
-                         NULL);
-  CHECK(s != NULL);
-  if (!s) return;
-  int f = ts_trace(s, "eng.fuel", 0), m = ts_trace(s, "eng.m_fuel", 0);
-  CHECK(run(s) == 0);
-  CHECK(ts_last(s, f) == 0 && ts_last(s, m) == 0);
-  ts_free(s);
-}
-
 /* ---- errors ------------------------------------------------------------------------------- */
 
 static const char *load_error(const char *params) {
@@ -670,20 +651,45 @@ static void errors(void) {
   CHECK_HAS(map_error(t), "(read by block 'eng'");
   /* wot differs within a speed */
   snprintf(t, sizeof t, "%s1000,-50,1,100,-20\n1000,150,2,101,-20\n3000,-50,1,120,-30\n"
-           "3000,150,2,120,-30\n", hdr);
+           "3000,150,9,120,-30\n", hdr);
   CHECK_HAS(map_error(t), "bad.csv:3: wot[N*m] is 101 here but 100 on line 2, at the same speed "
                           "(speed[rpm]=1000); it must depend on speed only");
   /* wot below ct */
   snprintf(t, sizeof t, "# lhv_MJ_per_kg=42.67\n%s1000,-50,1,-30,-20\n1000,150,2,-30,-20\n"
-           "3000,-50,1,120,-30\n3000,150,2,120,-30\n", hdr);
+           "3000,-50,1,120,-30\n3000,150,9,120,-30\n", hdr);
   CHECK_HAS(map_error(t), "bad.csv:3: at speed[rpm]=1000, wot (-30) is not above ct (-20)");
   /* torque grid short of the envelope */
   snprintf(t, sizeof t, "# lhv_MJ_per_kg=42.67\n%s1000,-10,1,100,-20\n1000,150,2,100,-20\n"
-           "3000,-10,1,120,-30\n3000,150,2,120,-30\n", hdr);
+           "3000,-10,1,120,-30\n3000,150,9,120,-30\n", hdr);
   CHECK_HAS(map_error(t), "the envelope ct..wot (-20..100) is outside the torque grid (-10..150)");
+  /* fuel cells that are negative, absurdly large or too small for the power: refused, naming
+   * the row and column (one validation with alphasim map plot: bk_engine_map_check) */
+  snprintf(t, sizeof t, "# lhv_MJ_per_kg=42.67\n%s1000,-50,1,100,-20\n1000,150,2,100,-20\n"
+           "3000,-50,-0.5,120,-30\n3000,150,9,120,-30\n", hdr);
+  CHECK_HAS(map_error(t), "bad.csv:5: column 3 (fuel[g/s]): -0.5 is out of range (a fuel rate "
+                          "must be in 0..1000)");
+  snprintf(t, sizeof t, "# lhv_MJ_per_kg=42.67\n%s1000,-50,1,100,-20\n1000,150,2,100,-20\n"
+           "3000,-50,1,120,-30\n3000,150,1e6,120,-30\n", hdr);
+  CHECK_HAS(map_error(t), "bad.csv:6: column 3 (fuel[g/s]): 1000000 is out of range");
+  snprintf(t, sizeof t, "# lhv_MJ_per_kg=42.67\n%s1000,-50,1,100,-20\n1000,150,2,100,-20\n"
+           "3000,-50,1,120,-30\n3000,150,0.01,120,-30\n", hdr);
+  CHECK_HAS(map_error(t), "bad.csv:6: column 3 (fuel[g/s]): 0.01 at speed[rpm]=3000, "
+                          "torque[N*m]=150 is a brake efficiency of 1.1e+04 % (above 50 %");
+  snprintf(t, sizeof t, "%s1000,-50,1,100,-20\n1000,150,2,100,-20\n3000,-50,1,120,-30\n"
+           "-3000,150,9,120,-30\n", hdr);
+  CHECK_HAS(map_error(t), "bad.csv:5: column 1 (speed[rpm]): -3000 is out of range (a speed must "
+                          "be in 0..20000)");
+  snprintf(t, sizeof t, "%s1000,-50,1,100,-20\n1000,150,2,100,-20\n3000,-50,1,120,-30\n"
+           "3000,150,9,1e5,-30\n", hdr);
+  CHECK_HAS(map_error(t), "bad.csv:5: column 4 (wot[N*m]): 100000 is out of range");
+  /* the efficiency check uses the block's lhv when given */
+  write_file("bad.csv", "speed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
+             "1000,-50,1,100,-20\n1000,150,2,100,-20\n3000,-50,1,120,-30\n3000,150,1,120,-30\n");
+  CHECK_HAS(load_error("<param name='map' value='bad.csv'/><param name='lhv' value='43e6'/>"),
+            "bad.csv:5: column 3 (fuel[g/s]): 1 at speed[rpm]=3000");
   /* no lhv anywhere; a bad lhv comment */
   snprintf(t, sizeof t, "%s1000,-50,1,100,-20\n1000,150,2,100,-20\n3000,-50,1,120,-30\n"
-           "3000,150,2,120,-30\n", hdr);
+           "3000,150,9,120,-30\n", hdr);
   CHECK_HAS(map_error(t), "parameter 'lhv': not given, and");
   char t2[1200];
   snprintf(t2, sizeof t2, "# lhv=42.67\n%s", t);
@@ -740,7 +746,6 @@ int main(void) {
   transient();
   energy();
   start_stop();
-  never_negative();
   errors();
   const char *files[] = {"map.csv", "cda.csv", "bad.csv", "neg.csv"};
   for (int i = 0; i < 4; i++) {

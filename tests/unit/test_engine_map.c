@@ -295,21 +295,37 @@ static void test_map_read_errors(void) {
   write_file("m1.csv", "speed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
                        "1000,0,0.1,100,-20\n1000,50,0.5,100,-20\n2000,0,0.2,120,-25\n");
   CHECK(en_map_read(path("m1.csv"), &e) == NULL);
-  CHECK_HAS(e.msg, "incomplete grid: 3 rows for 2 speeds x 2 torques");
+  CHECK_HAS(e.msg, "m1.csv:4: incomplete grid: no row for (speed[rpm]=2000, torque[N*m]=50)");
   bd_err_clear(&e);
   write_file("m2.csv", "speed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
                        "1000,0,0.1,100,-20\n1000,50,0.5,101,-20\n2000,0,0.2,120,-25\n"
                        "2000,50,0.9,120,-25\n");
   CHECK(en_map_read(path("m2.csv"), &e) == NULL);
-  CHECK_HAS(e.msg, "m2.csv:3: wot and ct depend on speed only");
+  CHECK_HAS(e.msg, "m2.csv:3: wot[N*m] is 101 here but 100 on line 2, at the same speed");
   bd_err_clear(&e);
   write_file("m3.csv", "speed,torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n1000,0,0.1,100,-20\n");
   CHECK(en_map_read(path("m3.csv"), &e) == NULL);
-  CHECK_HAS(e.msg, "m3.csv:1: column 'speed': give it a unit");
+  CHECK_HAS(e.msg, "m3.csv:1: column 'speed' needs a unit of angular speed");
   bd_err_clear(&e);
   write_file("m4.csv", "speed[rpm],torque[N*m],fuel[g/s],ct[N*m]\n1000,0,0.1,-20\n");
   CHECK(en_map_read(path("m4.csv"), &e) == NULL);
   CHECK_HAS(e.msg, "missing column 'wot'");
+  /* the engine block's cell checks (bk_engine_map_check): a negative fuel cell, named by its
+   * row and column, and one too small for the power */
+  bd_err_clear(&e);
+  write_file("m5.csv", "# lhv_MJ_per_kg=42.67\nspeed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
+                       "1000,-50,0.1,100,-20\n1000,150,5,100,-20\n2000,-50,-0.2,120,-25\n"
+                       "2000,150,9,120,-25\n");
+  CHECK(en_map_read(path("m5.csv"), &e) == NULL);
+  CHECK_HAS(e.msg, "m5.csv:5: column 3 (fuel[g/s]): -0.2 is out of range (a fuel rate must be "
+                   "in 0..1000)");
+  bd_err_clear(&e);
+  write_file("m6.csv", "# lhv_MJ_per_kg=42.67\nspeed[rpm],torque[N*m],fuel[g/s],wot[N*m],ct[N*m]\n"
+                       "1000,-50,0.1,100,-20\n1000,150,5,100,-20\n2000,-50,0.2,120,-25\n"
+                       "2000,150,0.9,120,-25\n");
+  CHECK(en_map_read(path("m6.csv"), &e) == NULL);
+  CHECK_HAS(e.msg, "m6.csv:6: column 3 (fuel[g/s]): 0.9 at speed[rpm]=2000, torque[N*m]=150 is "
+                   "a brake efficiency of 81.8 %");
 }
 
 /* Points whose fuel falls with torque cannot be fitted. */
