@@ -262,6 +262,7 @@ error_tests = \
 	tests/errors/bad_solver_type.xml \
 	tests/errors/bad_unit.xml \
 	tests/errors/breakpoints_not_increasing.xml \
+	tests/errors/csv_long_cell.xml \
 	tests/errors/csv_time_not_increasing.xml \
 	tests/errors/dtd_entity.xml \
 	tests/errors/effect_energy_without_input.xml \
@@ -306,6 +307,7 @@ script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
+script_tests += tests/scripts/test_private_data.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)

@@ -1,6 +1,7 @@
 /* bd_csv.c: CSV reader: header with units, SI conversion, row/column error reports. */
 #include "bd_csv.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -148,12 +149,18 @@ bd_csv *bd_csv_read(const char *path, bd_err *e) {
           bd_err_set(e, path, lineno, "column %d has an empty header", i + 1);
           goto fail;
         }
+        if (strlen(f[i]) > BD_CSV_MAX_HEADER) {
+          bd_err_set(e, path, lineno, "column %d: header '%s' is longer than %d bytes", i + 1,
+                     BD_QUOTE(f[i]), BD_CSV_MAX_HEADER);
+          goto fail;
+        }
         c->header[i] = strdup(f[i]);
         c->name[i] = malloc(strlen(f[i]) + 1);
         if (!c->header[i] || !c->name[i]) goto oom;
         if (bd_unit_from_header(f[i], c->name[i], (int)strlen(f[i]) + 1, &c->unit[i],
                                 &c->has_unit[i])) {
-          bd_err_set(e, path, lineno, "column %d: unknown unit in header '%s'", i + 1, f[i]);
+          bd_err_set(e, path, lineno, "column %d: unknown unit in header '%s'", i + 1,
+                     BD_QUOTE(f[i]));
           goto fail;
         }
       }
@@ -192,7 +199,7 @@ bd_csv *bd_csv_read(const char *path, bd_err *e) {
         if (!c->bad[i].row) {
           c->bad[i].row = lineno;
           c->bad[i].kind = kind;
-          snprintf(c->bad[i].text, sizeof c->bad[i].text, "%s", f[i]);
+          bd_err_quote(c->bad[i].text, f[i]);
         }
       } else {
         v = bd_unit_to_si(&c->unit[i], v);
@@ -222,6 +229,21 @@ fail:
   return NULL;
 }
 
+void bd_csv_columns_str(const bd_csv *c, char *buf, size_t n) {
+  assert(n >= BD_CSV_LIST_MAX + 8);
+  size_t k = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < c->ncols; i++) {
+    char q[BD_ERR_QUOTE_BUF];
+    bd_err_quote(q, c->header[i]);
+    if (k + strlen(q) + 2 > BD_CSV_LIST_MAX) {
+      snprintf(buf + k, n - k, "%s...", i ? ", " : "");
+      return;
+    }
+    k += (size_t)snprintf(buf + k, n - k, "%s%s", i ? ", " : "", q);
+  }
+}
+
 int bd_csv_find(const bd_csv *c, const char *name) {
   for (int i = 0; i < c->ncols; i++)
     if (!strcmp(c->header[i], name)) return i;
@@ -234,18 +256,15 @@ int bd_csv_check_numeric(const bd_csv *c, int col, bd_err *e) {
   const bd_csv_bad *b = &c->bad[col];
   if (!b->row) return 0;
   static const char *what[] = {"", "empty cell", "not a number", "NaN or Inf"};
-  return bd_err_set(e, c->file, b->row, "column %d (%s): %s '%s'", col + 1, c->header[col],
-                    what[b->kind], b->text);
+  return bd_err_set(e, c->file, b->row, "column %d (%s): %s '%s'", col + 1,
+                    BD_QUOTE(c->header[col]), what[b->kind], b->text);
 }
 
 int bd_csv_column(const bd_csv *c, const char *name, bd_err *e) {
   int i = bd_csv_find(c, name);
   if (i < 0) {
-    char cols[512];
-    int n = 0;
-    cols[0] = '\0';
-    for (int k = 0; k < c->ncols && n < (int)sizeof cols - 64; k++)
-      n += snprintf(cols + n, sizeof cols - (size_t)n, "%s%s", k ? ", " : "", c->header[k]);
+    char cols[BD_CSV_LIST_MAX + 8];
+    bd_csv_columns_str(c, cols, sizeof cols);
     return bd_err_set(e, c->file, c->header_line,
                       "missing column '%s' (columns: %s)", name, cols);
   }
@@ -257,6 +276,6 @@ int bd_csv_check_increasing(const bd_csv *c, int col, bd_err *e) {
   for (int r = 1; r < c->nrows; r++)
     if (!(bd_csv_at(c, r, col) > bd_csv_at(c, r - 1, col)))
       return bd_err_set(e, c->file, c->line[r], "column %d (%s): not strictly increasing",
-                        col + 1, c->header[col]);
+                        col + 1, BD_QUOTE(c->header[col]));
   return 0;
 }

@@ -2,16 +2,20 @@
 #ifndef BD_CSV_H
 #define BD_CSV_H
 
+#include <stddef.h>
+
 #include "bd_err.h"
 #include "bd_units.h"
 
 #define BD_CSV_MAX_BYTES (256L * 1024 * 1024)
+#define BD_CSV_MAX_HEADER 64  /* bytes of one header cell: a longer one is refused */
+#define BD_CSV_LIST_MAX 120   /* bytes of the column list in a message (bd_csv_columns_str) */
 
 /* Per-column status: the first cell that is not a finite number, for error messages. */
 typedef struct bd_csv_bad {
   int row;        /* file line of the first bad cell (0: column is all numbers) */
   int kind;       /* 1 empty, 2 not a number, 3 NaN or Inf */
-  char text[48];  /* the offending text (truncated) */
+  char text[BD_ERR_QUOTE_BUF]; /* the offending text, cut by bd_err_quote */
 } bd_csv_bad;
 
 typedef struct bd_csv {
@@ -29,11 +33,16 @@ typedef struct bd_csv {
 } bd_csv;
 
 /* Read path. Lines starting with '#' and blank lines are skipped; a UTF-8 BOM and CRLF are
- * accepted; the first remaining line is the header. Errors (missing file, no data rows, ragged
- * rows, bad header unit) name the file and row. Non-numeric cells are only an error when a
- * numeric column is requested (bd_csv_column). */
+ * accepted; the first remaining line is the header, each cell at most BD_CSV_MAX_HEADER bytes.
+ * Errors (missing file, no data rows, ragged rows, bad header unit) name the file and row.
+ * Non-numeric cells are only an error when a numeric column is requested (bd_csv_column).
+ * Messages quote a cell of the file cut to BD_ERR_QUOTE bytes, never a whole line. */
 bd_csv *bd_csv_read(const char *path, bd_err *e);
 void bd_csv_free(bd_csv *c);
+
+/* "a, b, c": the column headers for a message, each cut by bd_err_quote, the whole at most
+ * BD_CSV_LIST_MAX bytes (", ..." when cut) in buf (n >= BD_CSV_LIST_MAX + 8 bytes). */
+void bd_csv_columns_str(const bd_csv *c, char *buf, size_t n);
 
 /* Column index by bare name ("speed") or full header ("speed_mph", "speed[mph]"); -1 if none. */
 int bd_csv_find(const bd_csv *c, const char *name);

@@ -1,6 +1,7 @@
 /* bd_err.c: formatting of runtime error reports. */
 #include "bd_err.h"
 
+#include <assert.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -34,4 +35,24 @@ void bd_err_clear(bd_err *e) {
   if (!e) return;
   e->set = 0;
   e->msg[0] = '\0';
+}
+
+const char *bd_err_quote(char *buf, const char *s) {
+  assert(buf);
+  if (!s) s = "";
+  size_t n = strnlen(s, BD_ERR_QUOTE + 1), cut = n > BD_ERR_QUOTE;
+  if (cut) {
+    n = BD_ERR_QUOTE;
+    while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80) n--; /* not inside a character */
+  }
+  for (size_t i = 0; i < n; i++) {
+    const unsigned char ch = (unsigned char)s[i];
+    buf[i] = ch < 0x20 || ch == 0x7f ? '?' : (char)ch;
+  }
+  if (cut) {
+    memcpy(buf + n, "...", 3);
+    n += 3;
+  }
+  buf[n] = '\0';
+  return buf;
 }

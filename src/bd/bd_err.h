@@ -19,4 +19,17 @@ int bd_err_set(bd_err *e, const char *file, int line, const char *fmt, ...)
 int bd_err_setv(bd_err *e, const char *file, int line, const char *fmt, va_list ap);
 void bd_err_clear(bd_err *e);
 
+/* Quoting file content in a message: a bad cell, a header, an element name. A message never
+ * quotes more than BD_ERR_QUOTE bytes of one such piece, so an input pointing a data parameter
+ * at a private file does not print its lines. */
+#define BD_ERR_QUOTE 40                     /* bytes of the piece kept */
+#define BD_ERR_QUOTE_BUF (BD_ERR_QUOTE + 4) /* with "..." and the NUL */
+
+/* s (NULL reads "") into buf (BD_ERR_QUOTE_BUF bytes): cut to at most BD_ERR_QUOTE bytes at a
+ * UTF-8 character boundary, "..." appended when cut, control characters as '?'. Returns buf. */
+const char *bd_err_quote(char *buf, const char *s);
+/* bd_err_quote into a temporary buffer that lives until the end of the enclosing block, for a
+ * printf argument: bd_err_set(e, f, l, "bad cell '%s'", BD_QUOTE(cell)). */
+#define BD_QUOTE(s) bd_err_quote((char[BD_ERR_QUOTE_BUF]){0}, (s))
+
 #endif

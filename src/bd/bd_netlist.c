@@ -35,13 +35,30 @@ typedef struct xml_capture {
   const char *file;
 } xml_capture;
 
+/* msg into out (n bytes) with every word longer than BD_ERR_QUOTE bytes cut by bd_err_quote:
+ * libxml2's messages quote names and text of the file. */
+static void quote_words(char *out, size_t n, const char *msg) {
+  size_t k = 0;
+  while (*msg && k + BD_ERR_QUOTE_BUF < n) {
+    const size_t sp = strspn(msg, " \t\r\n"), w = strcspn(msg + sp, " \t\r\n");
+    char word[BD_ERR_QUOTE + 2], q[BD_ERR_QUOTE_BUF];
+    snprintf(word, sizeof word, "%.*s", (int)(w < sizeof word - 1 ? w : sizeof word - 1),
+             msg + sp);
+    k += (size_t)snprintf(out + k, n - k, "%.*s%s", (int)sp, msg, bd_err_quote(q, word));
+    msg += sp + w;
+  }
+  out[k < n ? k : n - 1] = '\0';
+}
+
 static void capture_error(void *ctx, xmlErrorPtr err) {
   xml_capture *c = ctx;
   if (!c || !err || err->level < XML_ERR_ERROR) return;
   const char *msg = err->message ? err->message : "?";
   if (err->code == XML_ERR_INTERNAL_ERROR && strstr(msg, "depth"))
     msg = "elements nested deeper than 256 levels"; /* libxml2's limit without XML_PARSE_HUGE */
-  bd_err_set(c->e, c->file, err->line, "malformed XML: %s", msg);
+  char q[512];
+  quote_words(q, sizeof q, msg);
+  bd_err_set(c->e, c->file, err->line, "malformed XML: %s", q);
 }
 
 static void silent_generic(void *ctx, const char *msg, ...) {
@@ -194,7 +211,8 @@ static int check_attrs(xmlNodePtr n, const char *file, const char *const *allowe
     for (int i = 0; allowed[i]; i++)
       if (!strcmp((const char *)a->name, allowed[i])) ok = 1;
     if (!ok)
-      return bd_err_set(e, file, line_of(n), "<%s>: unknown attribute '%s'", n->name, a->name);
+      return bd_err_set(e, file, line_of(n), "<%s>: unknown attribute '%s'",
+                        BD_QUOTE((const char *)n->name), BD_QUOTE((const char *)a->name));
   }
   return 0;
 }
@@ -204,7 +222,8 @@ static int need(xmlNodePtr n, const char *file, const char *name, char **out, bd
   if (!*out || !**out) {
     free(*out);
     *out = NULL;
-    return bd_err_set(e, file, line_of(n), "<%s>: missing attribute '%s'", n->name, name);
+    return bd_err_set(e, file, line_of(n), "<%s>: missing attribute '%s'",
+                      BD_QUOTE((const char *)n->name), name);
   }
   return 0;
 }
@@ -294,13 +313,15 @@ static int parse_param(xmlNodePtr n, const char *file, bd_nl_param *p, bd_err *e
   p->unit = attr(n, "unit");
   if (!p->value && !p->ref)
     return bd_err_set(e, file, p->line, "<param name=\"%s\">: needs value=\"...\" or ref=\"...\"",
-                      p->name);
+                      BD_QUOTE(p->name));
   if (p->value && p->ref)
     return bd_err_set(e, file, p->line,
-                      "<param name=\"%s\">: give value=\"...\" or ref=\"...\", not both", p->name);
+                      "<param name=\"%s\">: give value=\"...\" or ref=\"...\", not both",
+                      BD_QUOTE(p->name));
   for (xmlNodePtr c = n->children; c; c = c->next)
     if (c->type == XML_ELEMENT_NODE)
-      return bd_err_set(e, file, line_of(c), "<param> cannot contain <%s>", c->name);
+      return bd_err_set(e, file, line_of(c), "<param> cannot contain <%s>",
+                            BD_QUOTE((const char *)c->name));
   return 0;
 }
 
@@ -311,13 +332,13 @@ static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, in
     if (c->type != XML_ELEMENT_NODE) continue;
     if (!is(c, "param"))
       return bd_err_set(e, file, line_of(c), "<%s> cannot contain <%s> (only <param>)", owner,
-                        c->name);
+                        BD_QUOTE((const char *)c->name));
     GROW(*out, *nout, cap);
     if (parse_param(c, file, &(*out)[(*nout)++], e)) return -1;
     for (int i = 0; i + 1 < *nout; i++)
       if (!strcmp((*out)[i].name, (*out)[*nout - 1].name))
         return bd_err_set(e, file, line_of(c), "parameter '%s' set twice (first on line %d)",
-                          (*out)[i].name, (*out)[i].line);
+                          BD_QUOTE((*out)[i].name), (*out)[i].line);
   }
   return 0;
 }
@@ -404,11 +425,12 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       if (parse_param(n, file, &d->params[d->nparams++], e)) return -1;
       bd_nl_param *p = &d->params[d->nparams - 1];
       if (!valid_name(p->name))
-        return bd_err_set(e, file, line, "parameter name '%s' is not a valid name", p->name);
+        return bd_err_set(e, file, line, "parameter name '%s' is not a valid name",
+                          BD_QUOTE(p->name));
       for (int i = 0; i + 1 < d->nparams; i++)
         if (!strcmp(d->params[i].name, p->name))
           return bd_err_set(e, file, line, "parameter '%s' defined twice (first on line %d)",
-                            p->name, d->params[i].line);
+                            BD_QUOTE(p->name), d->params[i].line);
     } else if (is(n, "block") || is(n, "subsystem")) {
       int sub = is(n, "subsystem");
       GROW(d->insts, d->ninsts, icap);
@@ -422,11 +444,12 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       if (need(n, file, "name", &in->name, e)) return -1;
       if (!valid_name(in->name))
         return bd_err_set(e, file, line,
-                          "name '%s' is not valid (letters, digits, '_' and '-' only)", in->name);
+                          "name '%s' is not valid (letters, digits, '_' and '-' only)",
+                          BD_QUOTE(in->name));
       int first = nameset_add(ns, d, d->ninsts - 1);
       if (first == -2) return bd_err_set(e, file, line, "out of memory");
       if (first >= 0)
-        return bd_err_set(e, file, line, "name '%s' already used on line %d", in->name,
+        return bd_err_set(e, file, line, "name '%s' already used on line %d", BD_QUOTE(in->name),
                           d->insts[first].line);
       if (!sub) {
         if (need(n, file, "type", &in->type, e)) return -1;
@@ -468,12 +491,14 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       p->line = line;
       if (need(n, file, "name", &p->name, e)) return -1;
       if (!valid_name(p->name))
-        return bd_err_set(e, file, line, "port name '%s' is not valid", p->name);
+        return bd_err_set(e, file, line, "port name '%s' is not valid",
+                          BD_QUOTE(p->name));
       p->unit = attr(n, "unit");
       if (inp) {
         p->def = attr(n, "default");
         if (p->def && !p->def[strspn(p->def, " \t\n")])
-          return bd_err_set(e, file, line, "<inport name=\"%s\">: empty default", p->name);
+          return bd_err_set(e, file, line, "<inport name=\"%s\">: empty default",
+                            BD_QUOTE(p->name));
       }
       char *w = attr(n, "width");
       if (w) {
@@ -481,7 +506,8 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
         long v = strtol(w, &end, 10);
         int bad = *end || v < 1 || v > 1000000;
         free(w);
-        if (bad) return bd_err_set(e, file, line, "<%s>: width must be a positive integer", n->name);
+        if (bad) return bd_err_set(e, file, line, "<%s>: width must be a positive integer",
+                                   BD_QUOTE((const char *)n->name));
         p->width = (int)v;
       }
     } else if (is(n, "wire")) {
@@ -527,7 +553,8 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       }
       d->log_decimation = attr(n, "decimation");
     } else {
-      return bd_err_set(e, file, line, "unknown element <%s> in <%s>", n->name, root->name);
+      return bd_err_set(e, file, line, "unknown element <%s> in <%s>",
+                        BD_QUOTE((const char *)n->name), BD_QUOTE((const char *)root->name));
     }
   }
   return 0;
@@ -594,7 +621,7 @@ static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_fi
   xmlNodePtr root = xmlDocGetRootElement(doc);
   if (!root || !is(root, "diagram")) {
     bd_err_set(e, path, root ? line_of(root) : 1, "the root element must be <diagram>, not <%s>",
-               root ? (const char *)root->name : "(none)");
+               BD_QUOTE(root ? (const char *)root->name : "(none)"));
     return NULL;
   }
   d->line = line_of(root);

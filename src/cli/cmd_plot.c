@@ -93,11 +93,8 @@ static int signal_col(const bd_csv *c, int s, const char *const *cols, const cha
   int col = bd_csv_find(c, name);
   if (col < 0) {
     if (!required) return -1;
-    char list[512];
-    size_t l = 0;
-    list[0] = '\0';
-    for (int k = 0; k < c->ncols && l + 64 < sizeof list; k++)
-      l += (size_t)snprintf(list + l, sizeof list - l, "%s%s", k ? ", " : "", c->header[k]);
+    char list[BD_CSV_LIST_MAX + 8];
+    bd_csv_columns_str(c, list, sizeof list);
     bd_err_set(e, c->file, c->header_line, "no column '%s' for the %s signal of --kind %s "
                "(columns: %s); name one with --columns %s=COLUMN", name, sig[s].name, kind, list,
                sig[s].name);

@@ -72,17 +72,8 @@ static const chan_def chans[CH_N] = {
                     {0, 0, 0, 0, 1}, "Batt_Curr[A]", 0},
 };
 
-/* "a, b, c": the file's column headers, for messages. */
-static void list_columns(const bd_csv *c, char *buf, size_t n) {
-  size_t k = 0;
-  buf[0] = '\0';
-  for (int i = 0; i < c->ncols && k + 8 < n; i++) {
-    int w = snprintf(buf + k, n - k, "%s%s", i ? ", " : "", c->header[i]);
-    if (w < 0) break;
-    k += (size_t)w;
-  }
-  if (k >= n) snprintf(buf + n - 5, 5, "...");
-}
+/* "a, b, c": the file's column headers, for messages (cut: bd_csv_columns_str). */
+static void list_columns(const bd_csv *c, char *buf, size_t n) { bd_csv_columns_str(c, buf, n); }
 
 static void list_names(const chan_def *d, char *buf, size_t n) {
   size_t k = 0;

@@ -70,6 +70,49 @@ int main(void) {
     CHECK_HAS(e.msg, ":4: column 1 (t): not strictly increasing");
     bd_csv_free(c);
   }
+  /* quoting file content: bd_err_quote cuts at 40 bytes on a character boundary, marks the
+   * cut and hides control characters; the reader's messages use it (never a whole line) */
+  char q[BD_ERR_QUOTE_BUF];
+  CHECK(!strcmp(bd_err_quote(q, "short"), "short"));
+  CHECK(!strcmp(bd_err_quote(q, NULL), ""));
+  CHECK(!strcmp(bd_err_quote(q, "a\tb\x1b[2J"), "a?b?[2J"));
+  const char *forty = "0123456789012345678901234567890123456789";
+  CHECK(!strcmp(bd_err_quote(q, forty), forty));
+  CHECK(!strcmp(bd_err_quote(q, "0123456789012345678901234567890123456789X"),
+                "0123456789012345678901234567890123456789..."));
+  /* a two-byte character across the cut is left out whole */
+  CHECK(!strcmp(bd_err_quote(q, "012345678901234567890123456789012345678\xc3\xa9"),
+                "012345678901234567890123456789012345678..."));
+  CHECK(!strcmp(BD_QUOTE("x"), "x"));
+  char line[200];
+  snprintf(line, sizeof line, "t,x\n0,1\n1,%s%s%sSECRET\n", forty, forty, forty);
+  write_file(line);
+  bd_err_clear(&e);
+  c = bd_csv_read(path, &e);
+  if (c) {
+    CHECK(bd_csv_column(c, "x", &e) == -1);
+    CHECK_HAS(e.msg, ":3: column 2 (x): not a number '0123456789012345678901234567890123456789...'");
+    CHECK(!strstr(e.msg, "SECRET"));
+    bd_csv_free(c);
+  }
+  snprintf(line, sizeof line, "%s%sSECRET\n1\n", forty, forty);
+  CHECK_HAS(read_err(line), ":1: column 1: header '0123456789012345678901234567890123456789...' is "
+                            "longer than 64 bytes");
+  CHECK(!strstr(read_err(line), "SECRET"));
+  /* the column list of a missing column: each header cut, the list at most 120 bytes */
+  line[0] = '\0';
+  for (int i = 0; i < 6; i++)
+    snprintf(line + strlen(line), sizeof line - strlen(line), "%sc%d_%.30s", i ? "," : "", i, forty);
+  snprintf(line + strlen(line), sizeof line - strlen(line), "\n1,2,3,4,5,6\n");
+  write_file(line);
+  bd_err_clear(&e);
+  c = bd_csv_read(path, &e);
+  if (c) {
+    CHECK(bd_csv_column(c, "speed", &e) == -1);
+    CHECK_HAS(e.msg, "(columns: c0_012345678901234567890123456789, c1_012345678901234567890123456789"
+                     ", c2_012345678901234567890123456789, ...)");
+    bd_csv_free(c);
+  }
   unlink(path);
   bd_err_clear(&e);
   CHECK(bd_csv_read("/nonexistent/file.csv", &e) == NULL);
