@@ -6,7 +6,7 @@
 /* largest |trace i - f(t)| over the run */
 static double max_err(const ts_sim *s, int i, double (*f)(double)) {
   double m = 0;
-  for (long k = 0; k < s->n; k++) m = fmax(m, fabs(s->v[i][k] - f(s->t[k])));
+  for (long k = 0; k < s->n; k++) m = tl_worst(m, fabs(s->v[i][k] - f(s->t[k])));
   return m;
 }
 
@@ -75,7 +75,7 @@ static void test_transfer_function(void) {
       CHECK_NEAR(ts_at(s, hb, 1), 1, 1e-15);
       CHECK_NEAR(ts_at(s, hb, 2), biproper(1), 5e-10);
       double m = 0;
-      for (long k = 0; k < s->n; k++) m = fmax(m, fabs(s->v[p][k] - closed_loop(s->t[k] + 1)));
+      for (long k = 0; k < s->n; k++) m = tl_worst(m, fabs(s->v[p][k] - closed_loop(s->t[k] + 1)));
       CHECK(m < 5e-10);
     }
     ts_free(s);
@@ -104,7 +104,7 @@ static void test_transfer_function(void) {
     int h2 = ts_trace(s, "h2", 0), h1 = ts_trace(s, "h1", 0);
     if (ts_run_ok(s)) {
       double m = 0;
-      for (long k = 0; k < s->n; k++) m = fmax(m, fabs(s->v[h2][k] - 0.5));
+      for (long k = 0; k < s->n; k++) m = tl_worst(m, fabs(s->v[h2][k] - 0.5));
       CHECK(m < 1e-14);
       /* from 2 with zero input: 2 exp(-t) */
       CHECK(s->v[h1][0] == 2);

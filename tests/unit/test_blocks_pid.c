@@ -49,8 +49,8 @@ static loop_run run_loop(const char *extra) {
       double t = s->t[k];
       if (s->v[y][k] - 1 > L.overshoot) L.overshoot = s->v[y][k] - 1, L.t_peak = t;
       if (L.desat < 0 && s->v[u][k] < 0.5 - 1e-12) L.desat = t;
-      L.err_free = fmax(L.err_free, fabs(s->v[y][k] - free_y(t)));
-      if (t >= 1.5) L.err_clamp = fmax(L.err_clamp, fabs(s->v[y][k] - clamp_y(t)));
+      L.err_free = tl_worst(L.err_free, fabs(s->v[y][k] - free_y(t)));
+      if (t >= 1.5) L.err_clamp = tl_worst(L.err_clamp, fabs(s->v[y][k] - clamp_y(t)));
     }
     L.y1 = ts_at(s, y, 1);
     L.y15 = ts_at(s, y, 1.5);
@@ -141,11 +141,11 @@ static void test_pid_terms(void) {
       double md = 0, mk = 0, mr = 0, mp = 0;
       for (long i = 0; i < s->n; i++) {
         double t = s->t[i];
-        md = fmax(md, fabs(s->v[d][i] - 0.5 * (1 - exp(-10 * t))));
-        mk = fmax(mk, fabs(s->v[k][i] - 5 * exp(-10 * t)));
-        mr = fmax(mr, fabs(s->v[k][i] - 5 * pow(R, (double)i)));
+        md = tl_worst(md, fabs(s->v[d][i] - 0.5 * (1 - exp(-10 * t))));
+        mk = tl_worst(mk, fabs(s->v[k][i] - 5 * exp(-10 * t)));
+        mr = tl_worst(mr, fabs(s->v[k][i] - 5 * pow(R, (double)i)));
         /* 3t + (-1 + t^2), limited to 4 */
-        mp = fmax(mp, fabs(s->v[p][i] - fmin(3 * t - 1 + t * t, 4)));
+        mp = tl_worst(mp, fabs(s->v[p][i] - fmin(3 * t - 1 + t * t, 4)));
       }
       CHECK(s->v[k][0] == 5);
       CHECK(md < 3e-7); /* RK4's error at N*h = 0.1 */

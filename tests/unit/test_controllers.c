@@ -84,9 +84,9 @@ static void driver_follow(void) {
   for (long k = 0; k < s->n; k++) {
     double t = s->t[k];
     int settling = (t > 24.7 && t < 27); /* the step down: 5 m/s at once (0.25 s early) */
-    if (!settling) worst = fmax(worst, fabs(s->v[v][k] - s->v[tgt][k]));
-    if (t > 44 && t < 54.7) vmax_stand = fmax(vmax_stand, s->v[v][k]); /* launch 0.25 s early */
-    both = fmax(both, fmin(s->v[a][k], s->v[b][k]));
+    if (!settling) worst = tl_worst(worst, fabs(s->v[v][k] - s->v[tgt][k]));
+    if (t > 44 && t < 54.7) vmax_stand = tl_max(vmax_stand, s->v[v][k]); /* launch 0.25 s early */
+    both = tl_max(both, tl_min(s->v[a][k], s->v[b][k]));
   }
   CHECK(worst < 2 * MPH);       /* within +-2 mph of the cycle outside the step */
   CHECK(vmax_stand == 0);       /* the brake holds against the creep */
@@ -109,7 +109,7 @@ static void driver_full_throttle(void) {
     int a = ts_trace(s, "drv.accel", 0), b = ts_trace(s, "drv.brake", 0), v = ts_trace(s, "v", 0);
     if (ts_run_ok(s)) {
       double amin = 1, bmax = 0;
-      for (long k = 0; k < s->n; k++) amin = fmin(amin, s->v[a][k]), bmax = fmax(bmax, s->v[b][k]);
+      for (long k = 0; k < s->n; k++) amin = tl_min(amin, s->v[a][k]), bmax = tl_max(bmax, s->v[b][k]);
       CHECK(amin == 1 && bmax == 0);
       CHECK(ts_last(s, v) > 30); /* far beyond the cycle */
     }
@@ -573,7 +573,7 @@ static void driver_acceleration(void) {
   int v = ts_trace(s, "body.v", 0), a = ts_trace(s, "d.accel", 0), t = ts_trace(s, "lim", 0);
   CHECK(ts_run(s) == 0);
   double worst = 0;
-  for (long k = 0; k < s->n; k++) worst = fmax(worst, fabs(s->v[t][k] - s->v[v][k]));
+  for (long k = 0; k < s->n; k++) worst = tl_worst(worst, fabs(s->v[t][k] - s->v[v][k]));
   CHECK(worst < 0.3);                            /* m/s, through the ramp's corners */
   CHECK_NEAR(ts_last(s, v), 20, 1e-3);
   CHECK_NEAR(ts_last(s, a), (150 + 0.4 * 400) / 6000.0, 1e-4); /* road load / F_max */

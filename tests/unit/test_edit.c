@@ -231,8 +231,8 @@ static void run_probe(const char *path) {
   double worst = 0, vmax = 0;
   for (long k = 0; k < s.n && iv >= 0 && iy >= 0; k++) {
     double want = 2 * (s.v[iv][k] + 1 + 2.0);
-    if (fabs(s.v[iy][k] - want) > worst) worst = fabs(s.v[iy][k] - want);
-    if (s.v[iv][k] > vmax) vmax = s.v[iv][k];
+    worst = tl_worst(worst, fabs(s.v[iy][k] - want));
+    vmax = tl_max(vmax, s.v[iv][k]);
   }
   CHECK(worst <= 1e-12);
   CHECK(vmax > 0.1); /* the car moves off after the 20 s idle, so the sum sees a varying input */

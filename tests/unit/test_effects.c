@@ -63,7 +63,7 @@ static ts_sim *run_traced(const char *x, const char *const *sig, int *idx) {
 /* largest |value| of traced signal i over the run */
 static double max_abs(const ts_sim *s, int i) {
   double m = 0;
-  for (long k = 0; k < s->n; k++) m = fmax(m, fabs(s->v[i][k]));
+  for (long k = 0; k < s->n; k++) m = tl_worst(m, fabs(s->v[i][k]));
   return m;
 }
 

@@ -134,8 +134,8 @@ static void battery_energy(void) {
   double worst = 0, scale = fabs(ts_last(s, k[0])) + fabs(ts_last(s, k[1]));
   for (long n = 0; n < s->n; n++) {
     double bal = s->v[k[0]][n] - (-s->v[k[1]][n] - s->v[k[2]][n]);
-    worst = fmax(worst, fabs(bal));
-    worst = fmax(worst, fabs(s->v[k[3]][n] - s->v[k[0]][n]));
+    worst = tl_worst(worst, fabs(bal));
+    worst = tl_worst(worst, fabs(s->v[k[3]][n] - s->v[k[0]][n]));
   }
   CHECK(scale > 1e5);
   CHECK(worst < 1e-9 * scale);
@@ -165,7 +165,7 @@ static void battery_thermal(void) {
   double worst = 0;
   for (long n = 0; n < s->n; n++) {
     double t = s->t[n], ref = Ta + Q / G + (T0 - Ta - Q / G) * exp(-t * G / C);
-    worst = fmax(worst, fabs(s->v[k[0]][n] - ref));
+    worst = tl_worst(worst, fabs(s->v[k[0]][n] - ref));
   }
   CHECK(worst < 1e-9);
   CHECK_NEAR(ts_last(s, k[1]), Q * 1000, 1e-6);
@@ -311,7 +311,7 @@ static void alternator_regulation(void) {
   ts_sim *s = run_traced(bus("20", "3000[rpm]", bat, "", ""), sig, k);
   if (!s) return;
   double worst = 0;
-  for (long n = 0; n < s->n; n++) worst = fmax(worst, fabs(s->v[k[0]][n] - 14.2));
+  for (long n = 0; n < s->n; n++) worst = tl_worst(worst, fabs(s->v[k[0]][n] - 14.2));
   CHECK(worst < 1e-9);
   CHECK_NEAR(ts_at(s, k[1], 10), -(14.2 - ts_at(s, k[4], 10)) / 0.02, 1e-8);
   CHECK_NEAR(ts_at(s, k[2], 10), 390 / 14.2 - ts_at(s, k[1], 10), 1e-8);
@@ -466,7 +466,7 @@ static void starter_cranking(void) {
   double tmax = 0;
   int saturated = 0;
   for (long n = 0; n < s->n; n++) {
-    tmax = fmax(tmax, s->v[k[0]][n]);
+    tmax = tl_max(tmax, s->v[k[0]][n]);
     if (fabs(s->v[k[0]][n] - 60) < 1e-12) saturated = 1;
     CHECK(s->v[k[0]][n] >= 0);
   }
@@ -488,7 +488,7 @@ static void starter_cranking(void) {
   /* energy: electrical = mechanical + loss; mechanical = drag work + kinetic energy */
   double worst = 0;
   for (long n = 0; n < s->n; n++)
-    worst = fmax(worst, fabs(s->v[k[3]][n] - s->v[k[4]][n] - s->v[k[5]][n]));
+    worst = tl_worst(worst, fabs(s->v[k[3]][n] - s->v[k[4]][n] - s->v[k[5]][n]));
   CHECK(worst < 1e-9 * ts_last(s, k[3]));
   CHECK_NEAR(ts_at(s, k[4], 3), ts_at(s, k[6], 3) + ts_at(s, k[7], 3), 1e-6 * ts_at(s, k[4], 3));
   CHECK(ts_last(s, k[5]) > 0);
@@ -724,7 +724,7 @@ static void subsystem_present(void) {
     ts_sim *s = run_traced(sub_wrapper("60", speeds[i], "", REGEN_CONST, ""), sig, k);
     if (!s) continue;
     double worst = 0;
-    for (long n = 0; n < s->n; n++) worst = fmax(worst, fabs(s->v[k[0]][n] - 600));
+    for (long n = 0; n < s->n; n++) worst = tl_worst(worst, fabs(s->v[k[0]][n] - 600));
     CHECK(worst < 1e-9);
     CHECK_NEAR(ts_last(s, k[1]), 1, 1e-12);
     CHECK_NEAR(ts_last(s, k[2]), 12.63, 1e-9);
@@ -779,7 +779,7 @@ static void subsystem_regen_and_audit(void) {
   ts_sim *s = run_traced(x, sig, k);
   if (!s) return;
   double worst = 0;
-  for (long n = 0; n < s->n; n++) worst = fmax(worst, fabs(s->v[k[0]][n] - s->v[k[1]][n]));
+  for (long n = 0; n < s->n; n++) worst = tl_worst(worst, fabs(s->v[k[0]][n] - s->v[k[1]][n]));
   CHECK(ts_last(s, k[0]) > 3e3);
   CHECK(worst < 1e-9 * ts_last(s, k[0]));
   if (getenv("VERBOSE"))

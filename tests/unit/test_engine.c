@@ -181,7 +181,7 @@ static void lag_na(void) {
   double worst = 0;
   for (long k = at(s, 0.5); k <= at(s, 1.5); k++) {
     double ref = lo + (hi - lo) * (1 - exp(-(s->t[k] - 0.5) / 0.2));
-    worst = fmax(worst, fabs(s->v[Tb][k] - ref));
+    worst = tl_worst(worst, fabs(s->v[Tb][k] - ref));
   }
   CHECK(worst < 1e-5);
   /* falling from the value reached at 1.5 s with tau_air_down = 0.1 s */
@@ -210,7 +210,7 @@ static void lag_boost(void) {
     double t = s->t[k] - 1;
     double series = 1 - (t1 * exp(-t / t1) - t2 * exp(-t / t2)) / (t1 - t2);
     double ref = na - (na - T0) * exp(-t / t2) + (wt - na) * series;
-    worst = fmax(worst, fabs(s->v[Tb][k] - ref));
+    worst = tl_worst(worst, fabs(s->v[Tb][k] - ref));
   }
   CHECK(worst < 1e-4);
   /* the NA part is at 63 % after tau_air, the boost part far behind (series response) */
@@ -220,7 +220,7 @@ static void lag_boost(void) {
   worst = 0;
   for (long k = at(s, 5.0); k <= at(s, 8.0); k++) {
     double ref = T0 + (top - T0) * exp(-(s->t[k] - 5) / 0.2);
-    worst = fmax(worst, fabs(s->v[Tb][k] - ref));
+    worst = tl_worst(worst, fabs(s->v[Tb][k] - ref));
   }
   CHECK(worst < 1e-4);
   ts_free(s);
@@ -245,9 +245,9 @@ static void idle(void) {
   CHECK_NEAR(s->v[Tb][at(s, 3.0)], 0, 1e-6); /* no load: zero brake torque */
   double wmin = 1e9, rmin = 1, dmax = 0;
   for (long k = 0; k < s->n; k++) {
-    wmin = fmin(wmin, s->v[w][k]);
-    rmin = fmin(rmin, s->v[r][k]);
-    dmax = fmax(dmax, s->v[d][k]);
+    wmin = tl_min(wmin, s->v[w][k]);
+    rmin = tl_min(rmin, s->v[r][k]);
+    dmax = tl_max(dmax, s->v[d][k]);
   }
   CHECK(wmin > rpm(450)); /* dips, does not stall */
   CHECK(wmin < rpm(640));
@@ -480,8 +480,8 @@ static void transient(void) {
   double rmax = 0, rmin = 2;
   for (long k = 0; k < s->n; k++) {
     double r = s->v[f][k] / Fw(w, s->v[Tb][k]);
-    rmax = fmax(rmax, r);
-    rmin = fmin(rmin, r);
+    rmax = tl_max(rmax, r);
+    rmin = tl_min(rmin, r);
   }
   CHECK_NEAR(rmin, 1, 1e-12);
   CHECK(rmax > 1.02 && rmax <= 1.03 + 1e-12);
@@ -506,8 +506,8 @@ static void transient(void) {
     pf = p1 - sl * tau + (pf - p0 + sl * tau) * a;
     const double excess = 0.5 * fabs(p1 - pf) / tau / pmax;
     const double got = s->v[f][k] / Fw(w, s->v[Tb][k]) - 1;
-    worst = fmax(worst, fabs(got - excess));
-    peak = fmax(peak, got);
+    worst = tl_worst(worst, fabs(got - excess));
+    peak = tl_max(peak, got);
   }
   CHECK(peak > 0.003 && peak < 0.03); /* a real effect, below the cap */
   CHECK(worst < 1e-3 * peak);
@@ -542,7 +542,7 @@ static void energy(void) {
   double dmax = 0;
   for (long k = 0; k < s->n; k++) {
     CHECK_NEAR(s->v[Ef][k], LHV * s->v[m][k], 1e-9 * fmax(1, s->v[Ef][k]));
-    dmax = fmax(dmax, s->v[d][k]);
+    dmax = tl_max(dmax, s->v[d][k]);
   }
   CHECK(dmax == 1); /* the pedal release at 6 s cuts fuel */
   CHECK(ts_last(s, m) > 0);

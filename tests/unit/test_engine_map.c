@@ -79,12 +79,12 @@ static void test_willans_exact(void) {
   CHECK(p->n == 7 * 20 && p->nlines == 7);
   double worst = 0;
   for (int i = 0; i < p->n; i++)
-    worst = fmax(worst, fabs(en_model_fuel(m, p->w[i], p->T[i]) / p->fuel[i] - 1));
+    worst = tl_worst(worst, fabs(en_model_fuel(m, p->w[i], p->T[i]) / p->fuel[i] - 1));
   CHECK(worst < 1e-9);
   worst = 0; /* between the lines and between the measured torques */
   for (double N = 1000; N <= 4000; N += 37)
     for (double T = 10; T <= 200; T += 3.7)
-      worst = fmax(worst, fabs(en_model_fuel(m, N * EN_RPM, T) / fuel_true(0, N, T) - 1));
+      worst = tl_worst(worst, fabs(en_model_fuel(m, N * EN_RPM, T) / fuel_true(0, N, T) - 1));
   CHECK(worst < 1e-9);
   for (int j = 0; j < m->nlines; j++) CHECK(m->line[j].rms_rel < 1e-10);
 
@@ -117,7 +117,7 @@ static void test_willans_speed_squared(void) {
   double worst = 0;
   for (double N = 1000; N <= 4000; N += 37)
     for (double T = 10; T <= 200; T += 3.7)
-      worst = fmax(worst, fabs(en_model_fuel(m, N * EN_RPM, T) / fuel_true(1, N, T) - 1));
+      worst = tl_worst(worst, fabs(en_model_fuel(m, N * EN_RPM, T) / fuel_true(1, N, T) - 1));
   CHECK(worst < 2e-3);
   en_model_free(m);
   en_points_free(p);
@@ -251,8 +251,8 @@ static void test_grid_and_file(void) {
   CHECK_NEAR(t->bp[0][t->len[0] - 1] / EN_RPM, 4000, 1e-9);
   double ctmin = 0, wotmax = 0;
   for (int i = 0; i < t->len[0]; i++) {
-    ctmin = fmin(ctmin, map->ct[i]);
-    wotmax = fmax(wotmax, map->wot[i]);
+    ctmin = tl_min(ctmin, map->ct[i]);
+    wotmax = tl_max(wotmax, map->wot[i]);
     CHECK(map->wot[i] > map->ct[i]);
   }
   CHECK(t->bp[1][0] <= ctmin - 10 + 1e-9 && t->bp[1][0] > ctmin - 20);

@@ -18,7 +18,7 @@ static void pid_first_order(void) {
   double worst = 0;
   for (long k = 0; k < s->n; k++) {
     double t = s->t[k], ref = t < 1 ? 0 : 1 - exp(-(t - 1) / tau_cl);
-    worst = fmax(worst, fabs(s->v[y][k] - ref));
+    worst = tl_worst(worst, fabs(s->v[y][k] - ref));
   }
   CHECK(worst < 1e-8);
   /* the controller output is what the plant needs for that y: u = (tau y' + y) / K
@@ -28,7 +28,7 @@ static void pid_first_order(void) {
     double t = s->t[k];
     if (t < 1) continue;
     double ref = (1 + (2.0 / tau_cl - 1) * exp(-(t - 1) / tau_cl)) / 1.5;
-    uworst = fmax(uworst, fabs(s->v[u][k] - ref));
+    uworst = tl_worst(uworst, fabs(s->v[u][k] - ref));
   }
   CHECK(uworst < 1e-8);
   CHECK_NEAR(ts_at(s, u, 1.0), 2.0, 1e-12);
@@ -51,8 +51,8 @@ static void mass_spring_damper(void) {
   for (long i = 0; i < s->n; i++) {
     double t = s->t[i];
     double ref = x0 * exp(-z * w * t) * (cos(wd * t) + z / sqrt(1 - z * z) * sin(wd * t));
-    worst = fmax(worst, fabs(s->v[x][i] - ref));
-    eworst = fmax(eworst, fabs(s->v[e][i] - e0) / e0);
+    worst = tl_worst(worst, fabs(s->v[x][i] - ref));
+    eworst = tl_worst(eworst, fabs(s->v[e][i] - e0) / e0);
   }
   CHECK(worst < 1e-10);
   CHECK(eworst < 1e-9); /* energy balance closes */
@@ -92,7 +92,7 @@ static void clutch_two_inertia(void) {
   double worst = 0;
   for (long i = 0; i < s->n; i++) {
     double bal = s->v[W][i] - (s->v[K1][i] + s->v[K2][i] - ke0 + s->v[Ec][i] + s->v[Ed][i]);
-    worst = fmax(worst, fabs(bal));
+    worst = tl_worst(worst, fabs(bal));
   }
   CHECK(worst < 1e-6 * ts_last(s, W));
   CHECK(ts_last(s, Ec) > 0); /* slip dissipates */

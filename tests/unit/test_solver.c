@@ -23,7 +23,7 @@ static double decay_error(const char *solver, const char *step) {
   int x = ts_trace(s, "x", 0);
   if (ts_run(s)) fprintf(stderr, "%s\n", s->err.msg);
   double err = 0;
-  for (long k = 0; k < s->n; k++) err = fmax(err, fabs(s->v[x][k] - exp(-s->t[k])));
+  for (long k = 0; k < s->n; k++) err = tl_worst(err, fabs(s->v[x][k] - exp(-s->t[k])));
   ts_free(s);
   return err;
 }

@@ -67,8 +67,8 @@ static void tc_stall(void) {
   double worst = 0, bal = 0;
   for (long i = 0; i < s->n; i++) {
     const double Tp = pow(s->v[w][i] / K0, 2);
-    worst = fmax(worst, fabs(s->v[T][i] - 2.0 * Tp) / (2.0 * Tp));
-    bal = fmax(bal, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[Ef][i]));
+    worst = tl_worst(worst, fabs(s->v[T][i] - 2.0 * Tp) / (2.0 * Tp));
+    bal = tl_worst(bal, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[Ef][i]));
   }
   CHECK(worst < 1e-12);
   CHECK(ts_last(s, sr) == 0);
@@ -232,7 +232,7 @@ static void tc_lockup(void) {
   /* energy: engine work = kinetic energy gained + every loss */
   double worst = 0;
   for (long i = 0; i < s->n; i++)
-    worst = fmax(worst, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[L][i]));
+    worst = tl_worst(worst, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[L][i]));
   CHECK(worst < 1e-6 * ts_last(s, W));
   ts_free(s);
 }
@@ -632,7 +632,7 @@ static ts_sim *gb_vehicle_load(const char *stop, const char *T, const char *redu
 static double balance(const ts_sim *s, int W, int KE, int L) {
   double worst = 0;
   for (long i = 0; i < s->n; i++)
-    worst = fmax(worst, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[L][i]));
+    worst = tl_worst(worst, fabs(s->v[W][i] - (s->v[KE][i] - s->v[KE][0]) - s->v[L][i]));
   return worst;
 }
 
@@ -793,7 +793,7 @@ static void gb_shifts_tire(void) {
   double jump = 0;
   for (long i = 2; i < s->n; i++)
     if (s->v[sh][i] == 1 && s->v[sh][i - 2] == 1)
-      jump = fmax(jump, fabs(s->v[win][i] - 2 * s->v[win][i - 1] + s->v[win][i - 2]));
+      jump = tl_worst(jump, fabs(s->v[win][i] - 2 * s->v[win][i - 1] + s->v[win][i - 2]));
   CHECK(jump < 0.5); /* rad/s per step^2; an oscillation would be tens */
   CHECK(ts_at(s, g, 2.0) == 2 && ts_at(s, g, 4.0) == 3 && ts_at(s, g, 6.0) == 1);
   /* the kickdown pulls the input up with the vehicle's help (a power-off-like synchronisation:

@@ -30,16 +30,16 @@ static void coastdown(void) {
   const double ke0 = 0.5 * m * v0 * v0;
   for (long k = 0; k < s->n; k++) {
     double t = s->t[k];
-    vmin = fmin(vmin, s->v[v][k]);
-    eworst = fmax(eworst, fabs(s->v[ke][k] + s->v[er][k] - ke0) / ke0);
+    vmin = tl_min(vmin, s->v[v][k]);
+    eworst = tl_worst(eworst, fabs(s->v[ke][k] + s->v[er][k] - ke0) / ke0);
     if (t < t_stop - 0.02) {
       double ref = (D * tan(th0 - t * D / (2 * m)) - B) / (2 * C);
-      worst = fmax(worst, fabs(s->v[v][k] - ref));
+      worst = tl_worst(worst, fabs(s->v[v][k] - ref));
       double vv = s->v[v][k];
-      aworst = fmax(aworst, fabs(s->v[a][k] + (A + B * vv + C * vv * vv) / m));
+      aworst = tl_worst(aworst, fabs(s->v[a][k] + (A + B * vv + C * vv * vv) / m));
     } else if (t > t_stop + 0.02) {
-      worst = fmax(worst, fabs(s->v[v][k]));
-      aworst = fmax(aworst, fabs(s->v[a][k]));
+      worst = tl_worst(worst, fabs(s->v[v][k]));
+      aworst = tl_worst(aworst, fabs(s->v[a][k]));
     }
   }
   CHECK(t_stop > 150 && t_stop < 210); /* the test exercises the stop (191 s) */
@@ -100,9 +100,9 @@ static void standstill(void) {
     if (ts_run_ok(s)) {
       double vmax = 0, xmax = 0, amax = 0;
       for (long k = 0; k < s->n; k++) {
-        vmax = fmax(vmax, fabs(s->v[v][k]));
-        xmax = fmax(xmax, fabs(s->v[x][k]));
-        amax = fmax(amax, fabs(s->v[a][k]));
+        vmax = tl_worst(vmax, fabs(s->v[v][k]));
+        xmax = tl_worst(xmax, fabs(s->v[x][k]));
+        amax = tl_worst(amax, fabs(s->v[a][k]));
       }
       CHECK(vmax == 0 && xmax == 0 && amax == 0);
       CHECK(ts_last(s, eg) == 0 && ts_last(s, er) == 0);
@@ -129,8 +129,8 @@ static void standstill(void) {
     const double ke0 = 0.5 * 1500 * 100;
     double vmin = 0, bal = 0;
     for (long k = 0; k < s->n; k++) {
-      vmin = fmin(vmin, s->v[v][k]);
-      if (s->t[k] < 4.99) bal = fmax(bal, fabs(s->v[ke][k] + s->v[eb][k] + s->v[er][k] - ke0));
+      vmin = tl_min(vmin, s->v[v][k]);
+      if (s->t[k] < 4.99) bal = tl_worst(bal, fabs(s->v[ke][k] + s->v[eb][k] + s->v[er][k] - ke0));
     }
     CHECK(vmin >= 0);
     CHECK(bal < 1e-6 * ke0);           /* KE0 = KE + E_brake + E_road through the stop */
@@ -271,7 +271,7 @@ static void external_force_mass(void) {
   if (ts_run_ok(s)) {
     double worst = 0;
     for (long k = 0; k < s->n; k++)
-      worst = fmax(worst, fabs(s->v[W][k] - s->v[ke][k] - s->v[er][k] - s->v[eb][k] - s->v[ee][k]));
+      worst = tl_worst(worst, fabs(s->v[W][k] - s->v[ke][k] - s->v[er][k] - s->v[eb][k] - s->v[ee][k]));
     CHECK(worst < 1e-6 * ts_last(s, W));
     CHECK(ts_last(s, v) == 0 && ts_at(s, v, 10) > 10);
     CHECK(ts_last(s, ee) > 0);
@@ -355,10 +355,10 @@ static void tire_energy(void) {
   for (long k = 0; k < s->n; k++) {
     double stored = s->v[K1][k] + s->v[K2][k] + s->v[K3][k] - e0;
     double losses = s->v[Es][k] + s->v[Er][k] + s->v[Ed][k] + s->v[Eb][k];
-    worst = fmax(worst, fabs(s->v[W][k] - stored - losses));
-    wmax = fmax(wmax, fabs(s->v[W][k]));
-    smin = fmin(smin, s->v[sl][k]);
-    smax = fmax(smax, s->v[sl][k]);
+    worst = tl_worst(worst, fabs(s->v[W][k] - stored - losses));
+    wmax = tl_worst(wmax, fabs(s->v[W][k]));
+    smin = tl_min(smin, s->v[sl][k]);
+    smax = tl_max(smax, s->v[sl][k]);
   }
   /* the audit closes, slip included (to RK4's accuracy on the slip lag: the torque reversal at
    * 12 s moves the slip by 3 % within a few steps; about 0.15 J of 1.3 MJ) */
@@ -424,8 +424,8 @@ static void tire_slip_gain(void) {
   for (long k = 0; k < s->n; k++) {
     double stored = s->v[K1][k] + s->v[K2][k] + s->v[K3][k] - e0;
     double losses = s->v[Es][k] + s->v[Er][k] + s->v[Ed][k] + s->v[Eb][k];
-    worst = fmax(worst, fabs(s->v[W][k] - stored - losses));
-    wmax = fmax(wmax, fabs(s->v[W][k]));
+    worst = tl_worst(worst, fabs(s->v[W][k] - stored - losses));
+    wmax = tl_worst(wmax, fabs(s->v[W][k]));
   }
   CHECK(worst < 1e-6 * wmax);
   /* the slip doubles at the same wheel force (a slow speed change: the normalised force is the
@@ -465,8 +465,8 @@ static void tire_inertia_jump(void) {
   const double e0 = s->v[K1][0] + s->v[K2][0] + s->v[K3][0];
   for (long k = 0; k < s->n; k++) {
     double stored = s->v[K1][k] + s->v[K2][k] + s->v[K3][k] - e0;
-    worst = fmax(worst, fabs(s->v[W][k] - stored - s->v[Es][k] - s->v[Ec][k] - s->v[Ed][k]));
-    wmax = fmax(wmax, fabs(s->v[W][k]));
+    worst = tl_worst(worst, fabs(s->v[W][k] - stored - s->v[Es][k] - s->v[Ec][k] - s->v[Ed][k]));
+    wmax = tl_worst(wmax, fabs(s->v[W][k]));
   }
   CHECK(ts_at(s, lk, 0.1) == 0 && ts_last(s, lk) == 1); /* it does lock */
   CHECK(ts_last(s, J) > ts_at(s, J, 0.1));              /* so the inertia at the tire jumps */
@@ -628,9 +628,9 @@ static void udds(void) {
   if (!ts_run_ok(s)) return ts_free(s);
   double worst = 0, bal = 0, vmin = 0;
   for (long k = 0; k < s->n; k++) {
-    worst = fmax(worst, fabs(s->v[v][k] - s->v[c][k]));
-    vmin = fmin(vmin, s->v[v][k]);
-    bal = fmax(bal, fabs(s->v[W][k] - s->v[K1][k] - s->v[K2][k] - s->v[Es][k] - s->v[Er][k] -
+    worst = tl_worst(worst, fabs(s->v[v][k] - s->v[c][k]));
+    vmin = tl_min(vmin, s->v[v][k]);
+    bal = tl_worst(bal, fabs(s->v[W][k] - s->v[K1][k] - s->v[K2][k] - s->v[Es][k] - s->v[Er][k] -
                          s->v[Eb][k]));
   }
   CHECK(worst < 2 * MPH); /* the test procedures' speed tolerance */

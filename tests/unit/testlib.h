@@ -42,6 +42,17 @@ static int tl_failures = 0, tl_checks = 0;
     }                                                                                 \
   } while (0)
 
+/* NaN-aware running extremes, for checks over a recorded signal. fmax(worst, NaN) is worst and
+ * a comparison with NaN is false, so `worst = fmax(worst, fabs(y - ref))` let a signal that is
+ * NaN everywhere pass `CHECK(worst < tol)`; use these instead.
+ * tl_worst: the larger error, +INFINITY once an error (or worst) is NaN: `worst < tol` fails.
+ * tl_max, tl_min: the larger/smaller value, NaN once a value is NaN: every comparison fails. */
+static inline double tl_worst(double worst, double err) {
+  return isnan(worst) || isnan(err) ? INFINITY : err > worst ? err : worst;
+}
+static inline double tl_max(double m, double x) { return isnan(m) || isnan(x) ? NAN : x > m ? x : m; }
+static inline double tl_min(double m, double x) { return isnan(m) || isnan(x) ? NAN : x < m ? x : m; }
+
 static inline int tl_done(const char *name) {
   printf("%s: %d checks, %d failed\n", name, tl_checks, tl_failures);
   return tl_failures ? 1 : 0;
