@@ -351,7 +351,27 @@ update-engine-maps: alphasim$(EXEEXT)
 .PHONY: update-engine-maps
 
 clean-local:
-	rm -rf tests/regress
+	rm -rf tests/regress tests/fuzz/out
+
+# ---- fuzzing: `make fuzz` (not part of `make check`; see doc/security.md) ----
+# libFuzzer harnesses tests/fuzz/fuzz_*.c, built with clang (FUZZ_CC, found by configure) and
+# AddressSanitizer + UndefinedBehaviorSanitizer over an instrumented copy of the library, each
+# run for FUZZ_TIME seconds from its seed corpus tests/fuzz/corpus/<harness>/ (only read: new
+# inputs go to tests/fuzz/out/work/, findings to tests/fuzz/out/findings/). Exits 1 on any
+# finding. Shorter or longer: make fuzz FUZZ_TIME=5; one harness: make fuzz FUZZ_HARNESSES=expr.
+FUZZ_TIME = 20
+FUZZ_MAX_LEN = 1048576
+FUZZ_HARNESSES = netlist expr units csv
+fuzz: $(nodist_libalphasim_a_SOURCES)
+	@if test -z "$(FUZZ_CC)"; then \
+	  echo "fuzz: clang with libFuzzer is missing: configure found none (Debian: apt-get install clang libclang-rt-dev, then rerun ./configure)"; \
+	  exit 1; fi
+	@FUZZ_CC='$(FUZZ_CC)' FUZZ_CFLAGS='$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS)' \
+	  FUZZ_LIBS='$(GV_LIBS) $(GSL_LIBS) $(XML_LIBS) $(LIBS)' \
+	  FUZZ_SOURCES='$(libalphasim_a_SOURCES)' FUZZ_GENERATED='$(nodist_libalphasim_a_SOURCES)' \
+	  top_srcdir='$(abs_top_srcdir)' FUZZ_TIME='$(FUZZ_TIME)' FUZZ_MAX_LEN='$(FUZZ_MAX_LEN)' \
+	  $(SHELL) $(srcdir)/tests/fuzz/fuzz.sh $(FUZZ_HARNESSES)
+.PHONY: fuzz
 
 # ---- benchmark: `make bench` (not part of `make check`; see doc/performance.md) ----
 # The programs are built only by these targets, with the configured CFLAGS (default -g -O2),
@@ -431,7 +451,7 @@ update-diagnosed: alphasim$(EXEEXT)
 .PHONY: update-diagnosed
 .PHONY: validate
 
-EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc \
+EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
 	tests/validate/validate_diagnosed_camry.sh
 
@@ -439,6 +459,7 @@ EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams 
 # VPATH build.
 dist-hook:
 	@find "$(distdir)/tests" -type f \( -name '*.log' -o -name '*.trs' \) -exec rm -f {} +
+	@rm -rf "$(distdir)/tests/fuzz/out"
 
 # ---- data install: diagrams and data under $(pkgdatadir) ----
 install-data-local:

@@ -42,6 +42,24 @@ AS_IF([test "x$enable_sanitizers" = xyes],
   [SAN_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"])
 AC_SUBST([SAN_CFLAGS])
 
+dnl `make fuzz`: clang with libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer
+dnl (Debian: clang libclang-rt-dev); optional, the target says when it is missing.
+AC_ARG_VAR([FUZZ_CC], [clang for the libFuzzer harnesses of make fuzz])
+AC_CHECK_PROGS([FUZZ_CC], [clang clang-19 clang-18 clang-17 clang-16 clang-15 clang-14])
+AS_IF([test -n "$FUZZ_CC"], [
+  AC_MSG_CHECKING([whether $FUZZ_CC links libFuzzer with ASan and UBSan])
+  cat >conftest-fuzz.c <<'_EOF'
+#include <stddef.h>
+#include <stdint.h>
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }
+_EOF
+  AS_IF([$FUZZ_CC -fsanitize=fuzzer,address,undefined conftest-fuzz.c -o conftest-fuzz \
+         >&AS_MESSAGE_LOG_FD 2>&1],
+        [AC_MSG_RESULT([yes])],
+        [AC_MSG_RESULT([no (Debian: install libclang-rt-dev)]); FUZZ_CC=])
+  rm -f conftest-fuzz.c conftest-fuzz])
+AC_SUBST([FUZZ_CC])
+
 dnl gnuplot is optional at build time; `alphasim plot` reports clearly when it is missing.
 AC_PATH_PROG([GNUPLOT], [gnuplot], [])
 AC_DEFINE_UNQUOTED([GNUPLOT_PATH], ["${GNUPLOT:-gnuplot}"], [gnuplot executable])

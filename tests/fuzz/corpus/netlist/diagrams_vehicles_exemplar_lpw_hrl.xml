@@ -1,0 +1,56 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- exemplar_lpw_hrl.xml: the paper's Table 4 exemplar vehicle of class LPW_HRL with the generic
+     powertrain (doc/vehicles.md, "Table 4 exemplar vehicles"). -->
+<diagram name="exemplar_lpw_hrl" format="1">
+  <description>
+    Low Power/Weight and High Roadload (Escape, RAV4, Tacoma): the sales-weighted average vehicle of the class in the MY2015 fleet (paper, Table
+    4: 172 hp, ETW 3855 lb, target road load A 34.95 lbf, B 0.0875 lbf/mph, C 0.02526 lbf/mph^2), with
+    the generic powertrain: the 2018 A25A-FKS map resized proportionally to 172 hp, the
+    Camry's 8-speed automatic, present vintage, FWD. `alphasim test` sets `cycle`.
+  </description>
+  <solver type="rk4" step="0.01" start="-5" stop="1369"/>
+
+  <!-- the class (paper Table 4) -->
+  <param name="cycle" value="../../data/cycles/udds_mph.csv"/>
+  <param name="etw" value="3855" unit="lb"/>
+  <param name="A_target" value="34.95" unit="lbf"/>
+  <param name="B_target" value="0.0875" unit="lbf/mph"/>
+  <param name="C_target" value="0.02526" unit="lbf/mph^2"/>
+  <param name="engine_power" value="172" unit="hp"/>
+  <!-- neutral-drag adjustment as for the Camry (doc/vehicles.md) -->
+  <param name="spin0" value="0.5" unit="N*m"/>
+  <param name="spin1" value="0.3[N*m] / 1000[rpm]"/>
+  <param name="A" value="A_target - spin0 * final_drive / radius"/>
+  <param name="B" value="B_target - spin1 * (final_drive / radius)^2"/>
+  <param name="C" value="C_target"/>
+  <!-- the generic powertrain: the A25A-FKS map (200.08 hp at 6600 rpm) resized to the class's
+       power; inertia, K-factor rating and displacement follow the scale -->
+  <param name="engine_map" value="../../data/engines/2018_Toyota_2.5L_A25A-FKS_map.csv"/>
+  <param name="engine_scale" value="engine_power / 200.08[hp]"/>
+  <param name="engine_max_torque" value="246[N*m] * engine_scale"/>
+  <param name="displacement" value="2.487[L] * engine_scale"/>   <!-- 2.14 L -->
+  <param name="engine_J" value="0.17[kg*m^2] * engine_scale"/>
+  <param name="idle_speed" value="650" unit="rpm"/>
+  <param name="ratios" value="[5.519 3.184 2.050 1.492 1.235 1.000 0.801 0.673]"/>
+  <!-- tire 225/65R17 (assumption: a typical size of the class), rolling radius 0.97 x half the
+       diameter; final drive for ALPHA's engine speed at 60 mph in top gear for this
+       displacement (1757 rpm, interpolated in the setting of ALPHA's fleet runs, doc/vehicles.md) -->
+  <param name="radius" value="0.351" unit="m"/>
+  <param name="n_60mph" value="1757" unit="rpm"/>
+  <param name="final_drive" value="n_60mph * radius / (60[mph] * ratios(8))"/>
+  <param name="vintage" value="present"/>
+  <param name="electrical_vintage" value="present"/>
+  <param name="electrical_load" value="390" unit="W"/>   <!-- paper: present 390 W at 65 % -->
+  <param name="battery_SOC0" value="1"/>
+
+  <subsystem name="vehicle" src="../subsystems/vehicle_conventional_at.xml"/>
+
+  <!-- time series (the names alphasim plot expects) -->
+  <log signal="vehicle.v_target" as="target" unit="mph"/>
+  <log signal="vehicle.v" as="speed" unit="mph"/>
+  <log signal="vehicle.gear" as="gear"/>
+  <log signal="vehicle.lockup" as="lockup"/>
+  <log signal="vehicle.m_fuel" as="fuel_cum" unit="g"/>
+  <log signal="vehicle.w_engine" as="engine_speed" unit="rpm"/>
+  <log signal="vehicle.T_engine" as="engine_torque" unit="N*m"/>
+</diagram>
