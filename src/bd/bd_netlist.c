@@ -1,6 +1,7 @@
 /* bd_netlist.c: safe XML loading (libxml2) of diagram files into the netlist structures. */
 #include "bd_netlist.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -10,6 +11,8 @@
 
 #include <libxml/parser.h>
 #include <libxml/xmlerror.h>
+
+#include "bd_hash.h"
 
 /* ---- paths -------------------------------------------------------------------------------- */
 
@@ -74,24 +77,35 @@ static xmlParserInputPtr no_external(const char *url, const char *id, xmlParserC
   return NULL;
 }
 
-/* The first "<!DOCTYPE" outside comments and CDATA sections, or NULL. */
-static const char *find_doctype(const char *p) {
-  while ((p = strchr(p, '<')) != NULL) {
-    if (!strncmp(p, "<!--", 4)) {
-      const char *end = strstr(p + 4, "-->");
-      if (!end) return NULL; /* unterminated: the parser reports it */
-      p = end + 3;
-    } else if (!strncmp(p, "<![CDATA[", 9)) {
-      const char *end = strstr(p + 9, "]]>");
-      if (!end) return NULL;
-      p = end + 3;
-    } else if (!strncmp(p, "<!DOCTYPE", 9)) {
-      return p;
-    } else {
-      p++;
-    }
-  }
-  return NULL;
+/* SAX hook for <!DOCTYPE ...>: refuse any DTD (internal subset or external), stopping the
+ * parser before it reads a single declaration, so no entity is ever declared or expanded.
+ * The parser reports the DOCTYPE here whatever hides it from a text scan (comments in
+ * processing instructions, UTF-7, EBCDIC, ...). */
+static void refuse_dtd(void *ctx, const xmlChar *name, const xmlChar *ext_id,
+                       const xmlChar *sys_id) {
+  (void)name;
+  (void)ext_id;
+  (void)sys_id;
+  xmlParserCtxtPtr ctxt = ctx;
+  xml_capture *c = ctxt->_private;
+  int line = ctxt->input ? ctxt->input->line : 0;
+  bd_err_set(c->e, c->file, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
+  xmlStopParser(ctxt);
+}
+
+/* Entity declarations cannot get here without a DTD; refuse them anyway. */
+static void refuse_entity(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
+                          const xmlChar *system_id, xmlChar *content) {
+  (void)type;
+  (void)public_id;
+  (void)system_id;
+  (void)content;
+  xmlParserCtxtPtr ctxt = ctx;
+  xml_capture *c = ctxt->_private;
+  bd_err_set(c->e, c->file, ctxt->input ? ctxt->input->line : 0,
+             "entity declarations (<!ENTITY %s>) are not allowed in diagram files",
+             BD_QUOTE((const char *)name));
+  xmlStopParser(ctxt);
 }
 
 /* Parse text (n bytes) under the loader's policy with the libxml2 options opts; path names
@@ -102,26 +116,35 @@ static xmlDocPtr parse_xml(const char *buf, size_t n, const char *path, int opts
     return NULL;
   }
   if (memchr(buf, '\0', n)) {
-    bd_err_set(e, path, 0, "diagram text holds a NUL byte");
+    bd_err_set(e, path, 0, "diagram text holds a NUL byte (save diagrams as UTF-8, not UTF-16 "
+               "or UTF-32)");
     return NULL;
   }
   /* No DTD at all: this rules out entity declarations (and so entity-expansion attacks) and
-   * external subsets before libxml2 sees the text. */
-  const char *dt = find_doctype(buf);
-  if (dt) {
-    int line = 1;
-    for (const char *p = buf; p < dt; p++) line += *p == '\n';
-    bd_err_set(e, path, line, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
+   * external subsets. The parser's own DOCTYPE event refuses it (refuse_dtd), so what it
+   * finds is what is refused, however the text is encoded; entities are never substituted
+   * (no XML_PARSE_NOENT) and nothing external is loaded (no_external, XML_PARSE_NONET). */
+  assert(!(opts & (XML_PARSE_NOENT | XML_PARSE_DTDLOAD | XML_PARSE_DTDATTR | XML_PARSE_DTDVALID)));
+  xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+  if (!ctxt) {
+    bd_err_set(e, path, 0, "out of memory");
     return NULL;
   }
   xml_capture cap = {e, path};
+  ctxt->_private = &cap;
+  ctxt->sax->internalSubset = refuse_dtd;
+  ctxt->sax->externalSubset = refuse_dtd;
+  ctxt->sax->entityDecl = refuse_entity;
   xmlSetGenericErrorFunc(NULL, silent_generic);
   xmlSetStructuredErrorFunc(&cap, capture_error);
   xmlExternalEntityLoader old = xmlGetExternalEntityLoader();
   xmlSetExternalEntityLoader(no_external);
-  xmlDocPtr doc = xmlReadMemory(buf, (int)n, path, NULL, opts);
+  xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, opts);
   xmlSetExternalEntityLoader(old);
   xmlSetStructuredErrorFunc(NULL, NULL);
+  xmlFreeParserCtxt(ctxt);
+  if (doc && !e->set && (doc->intSubset || doc->extSubset)) /* cannot happen: refuse_dtd */
+    bd_err_set(e, path, 0, "DTDs (<!DOCTYPE>) are not allowed in diagram files");
   if (!doc) {
     if (!e->set) bd_err_set(e, path, 0, "malformed XML");
     return NULL;
@@ -325,8 +348,8 @@ static int parse_param(xmlNodePtr n, const char *file, bd_nl_param *p, bd_err *e
   return 0;
 }
 
-static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
-                           const char *owner, bd_err *e) {
+static int parse_params_in(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
+                           const char *owner, bd_hash *names, bd_err *e) {
   int cap = 0;
   for (xmlNodePtr c = n->children; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE) continue;
@@ -335,12 +358,22 @@ static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, in
                         BD_QUOTE((const char *)c->name));
     GROW(*out, *nout, cap);
     if (parse_param(c, file, &(*out)[(*nout)++], e)) return -1;
-    for (int i = 0; i + 1 < *nout; i++)
-      if (!strcmp((*out)[i].name, (*out)[*nout - 1].name))
-        return bd_err_set(e, file, line_of(c), "parameter '%s' set twice (first on line %d)",
-                          BD_QUOTE((*out)[i].name), (*out)[i].line);
+    int first = -1, dup = bd_hash_add(names, (*out)[*nout - 1].name, *nout - 1, &first);
+    if (dup < 0) return bd_err_set(e, file, line_of(c), "out of memory");
+    if (dup)
+      return bd_err_set(e, file, line_of(c), "parameter '%s' set twice (first on line %d)",
+                        BD_QUOTE((*out)[first].name), (*out)[first].line);
   }
   return 0;
+}
+
+/* The <param> children of a <block> or <subsystem src> into *out (*nout of them). */
+static int parse_params_of(xmlNodePtr n, const char *file, bd_nl_param **out, int *nout,
+                           const char *owner, bd_err *e) {
+  bd_hash names = {0};
+  int rc = parse_params_in(n, file, out, nout, owner, &names, e);
+  bd_hash_free(&names);
+  return rc;
 }
 
 static int valid_name(const char *s) {
@@ -364,55 +397,28 @@ static bd_nl_diagram *load_file(loader *L, const char *path, const char *from_fi
                                 const char *text, size_t text_len,
                                 bd_err *e);
 
-/* The instance names of one diagram body, for the duplicate check: open addressing over
- * indices into d->insts (a scan of the earlier names per name made loading quadratic). */
-typedef struct nameset {
-  int *slot;   /* instance index + 1, 0 empty */
-  size_t cap;  /* a power of two */
-  size_t n;    /* names in the set */
-} nameset;
+/* The names of one diagram body, for the duplicate checks (a scan of the earlier names per
+ * name made loading quadratic): instance names to indices into d->insts, parameter names to
+ * indices into d->params. */
+typedef struct body_names {
+  bd_hash insts;
+  bd_hash params;
+} body_names;
 
-static size_t name_hash(const char *s) {
-  size_t h = 1469598103934665603u; /* FNV-1a */
-  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211u;
-  return h;
-}
-
-/* The earlier instance named like d->insts[i], or -1 after adding i; -2 when out of memory. */
-static int nameset_add(nameset *ns, const bd_nl_diagram *d, int i) {
-  if (2 * (ns->n + 1) > ns->cap) {
-    size_t nc = ns->cap ? 2 * ns->cap : 64;
-    int *slot = calloc(nc, sizeof(int));
-    if (!slot) return -2;
-    for (size_t k = 0; k < ns->cap; k++) {
-      if (!ns->slot[k]) continue;
-      size_t h = name_hash(d->insts[ns->slot[k] - 1].name) & (nc - 1);
-      while (slot[h]) h = (h + 1) & (nc - 1);
-      slot[h] = ns->slot[k];
-    }
-    free(ns->slot);
-    ns->slot = slot;
-    ns->cap = nc;
-  }
-  size_t h = name_hash(d->insts[i].name) & (ns->cap - 1);
-  for (; ns->slot[h]; h = (h + 1) & (ns->cap - 1))
-    if (!strcmp(d->insts[ns->slot[h] - 1].name, d->insts[i].name)) return ns->slot[h] - 1;
-  ns->slot[h] = i + 1;
-  ns->n++;
-  return -1;
-}
-
-static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *ns, bd_err *e);
+static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, body_names *ns,
+                         bd_err *e);
 
 /* Parse the children of a <diagram> or inline <subsystem> into d. */
 static int parse_body(loader *L, xmlNodePtr root, bd_nl_diagram *d, bd_err *e) {
-  nameset ns = {NULL, 0, 0};
+  body_names ns = {{0}, {0}};
   int rc = parse_body_in(L, root, d, &ns, e);
-  free(ns.slot);
+  bd_hash_free(&ns.insts);
+  bd_hash_free(&ns.params);
   return rc;
 }
 
-static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *ns, bd_err *e) {
+static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, body_names *ns,
+                         bd_err *e) {
   const char *file = d->file;
   int pcap = 0, icap = 0, incap = 0, outcap = 0, wcap = 0, lcap = 0;
   for (xmlNodePtr n = root->children; n; n = n->next) {
@@ -427,10 +433,11 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
       if (!valid_name(p->name))
         return bd_err_set(e, file, line, "parameter name '%s' is not a valid name",
                           BD_QUOTE(p->name));
-      for (int i = 0; i + 1 < d->nparams; i++)
-        if (!strcmp(d->params[i].name, p->name))
-          return bd_err_set(e, file, line, "parameter '%s' defined twice (first on line %d)",
-                            BD_QUOTE(p->name), d->params[i].line);
+      int first = -1, dup = bd_hash_add(&ns->params, p->name, d->nparams - 1, &first);
+      if (dup < 0) return bd_err_set(e, file, line, "out of memory");
+      if (dup)
+        return bd_err_set(e, file, line, "parameter '%s' defined twice (first on line %d)",
+                          BD_QUOTE(p->name), d->params[first].line);
     } else if (is(n, "block") || is(n, "subsystem")) {
       int sub = is(n, "subsystem");
       GROW(d->insts, d->ninsts, icap);
@@ -446,9 +453,9 @@ static int parse_body_in(loader *L, xmlNodePtr root, bd_nl_diagram *d, nameset *
         return bd_err_set(e, file, line,
                           "name '%s' is not valid (letters, digits, '_' and '-' only)",
                           BD_QUOTE(in->name));
-      int first = nameset_add(ns, d, d->ninsts - 1);
-      if (first == -2) return bd_err_set(e, file, line, "out of memory");
-      if (first >= 0)
+      int first = -1, dup = bd_hash_add(&ns->insts, in->name, d->ninsts - 1, &first);
+      if (dup < 0) return bd_err_set(e, file, line, "out of memory");
+      if (dup)
         return bd_err_set(e, file, line, "name '%s' already used on line %d", BD_QUOTE(in->name),
                           d->insts[first].line);
       if (!sub) {
