@@ -3,7 +3,6 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "bd.h"
 #include "blocks.h"
@@ -18,16 +17,9 @@ static const char *diagram_path(void) {
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  /* NUL-terminated, as every caller passes its text today: the loader's <!DOCTYPE> scan reads
-   * up to a NUL, past text_len (reported in doc/security.md; the DTD check is being rewritten
-   * to look at the parsed document) */
-  char *text = malloc(size + 1);
-  if (!text) return 0;
-  memcpy(text, data, size);
-  text[size] = '\0';
   bd_opts o = {0};
   o.registry = bk_registry;
-  o.text = text;
+  o.text = (const char *)data; /* exactly size bytes: no NUL after them */
   o.text_len = size;
   o.keep_on_error = (size & 1) != 0; /* both paths: partial models for drawing too */
   bd_err e = {0};
@@ -39,6 +31,5 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     for (int i = 0; i < bd_model_nblocks(m); i++) (void)bd_model_block(m, i);
   }
   bd_model_free(m);
-  free(text);
   return 0;
 }
