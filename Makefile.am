@@ -228,6 +228,7 @@ unit_tests += tests/unit/test_dot
 unit_tests += tests/unit/test_effects
 unit_tests += tests/unit/test_effect_table
 unit_tests += tests/unit/test_ports
+unit_tests += tests/unit/test_nan_check
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -260,6 +261,7 @@ tests_unit_test_dot_SOURCES = tests/unit/test_dot.c tests/unit/testlib.h tests/u
 tests_unit_test_effects_SOURCES = tests/unit/test_effects.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit/testlib.h
 tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
+tests_unit_test_nan_check_SOURCES = tests/unit/test_nan_check.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)
 error_tests = \
@@ -270,6 +272,7 @@ error_tests = \
 	tests/errors/bad_solver_type.xml \
 	tests/errors/bad_unit.xml \
 	tests/errors/breakpoints_not_increasing.xml \
+	tests/errors/csv_long_cell.xml \
 	tests/errors/csv_time_not_increasing.xml \
 	tests/errors/dtd_entity.xml \
 	tests/errors/dtd_hidden_in_pi.xml \
@@ -277,6 +280,7 @@ error_tests = \
 	tests/errors/effect_filter_below_step.xml \
 	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
+	tests/errors/engine_map_negative_fuel.xml \
 	tests/errors/expr_power_too_deep.xml \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \
@@ -318,6 +322,7 @@ script_tests += tests/scripts/test_maps.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh
+script_tests += tests/scripts/test_private_data.sh
 script_tests += tests/scripts/test_limits.sh
 script_tests += tests/scripts/test_output_safety.sh
 
@@ -361,7 +366,27 @@ update-engine-maps: alphasim$(EXEEXT)
 .PHONY: update-engine-maps
 
 clean-local:
-	rm -rf tests/regress
+	rm -rf tests/regress tests/fuzz/out
+
+# ---- fuzzing: `make fuzz` (not part of `make check`; see doc/security.md) ----
+# libFuzzer harnesses tests/fuzz/fuzz_*.c, built with clang (FUZZ_CC, found by configure) and
+# AddressSanitizer + UndefinedBehaviorSanitizer over an instrumented copy of the library, each
+# run for FUZZ_TIME seconds from its seed corpus tests/fuzz/corpus/<harness>/ (only read: new
+# inputs go to tests/fuzz/out/work/, findings to tests/fuzz/out/findings/). Exits 1 on any
+# finding. Shorter or longer: make fuzz FUZZ_TIME=5; one harness: make fuzz FUZZ_HARNESSES=expr.
+FUZZ_TIME = 20
+FUZZ_MAX_LEN = 1048576
+FUZZ_HARNESSES = netlist expr units csv
+fuzz: $(nodist_libalphasim_a_SOURCES)
+	@if test -z "$(FUZZ_CC)"; then \
+	  echo "fuzz: clang with libFuzzer is missing: configure found none (Debian: apt-get install clang libclang-rt-dev, then rerun ./configure)"; \
+	  exit 1; fi
+	@FUZZ_CC='$(FUZZ_CC)' FUZZ_CFLAGS='$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS)' \
+	  FUZZ_LIBS='$(GV_LIBS) $(GSL_LIBS) $(XML_LIBS) $(LIBS)' \
+	  FUZZ_SOURCES='$(libalphasim_a_SOURCES)' FUZZ_GENERATED='$(nodist_libalphasim_a_SOURCES)' \
+	  top_srcdir='$(abs_top_srcdir)' FUZZ_TIME='$(FUZZ_TIME)' FUZZ_MAX_LEN='$(FUZZ_MAX_LEN)' \
+	  $(SHELL) $(srcdir)/tests/fuzz/fuzz.sh $(FUZZ_HARNESSES)
+.PHONY: fuzz
 
 # ---- benchmark: `make bench` (not part of `make check`; see doc/performance.md) ----
 # The programs are built only by these targets, with the configured CFLAGS (default -g -O2),
@@ -441,7 +466,7 @@ update-diagnosed: alphasim$(EXEEXT)
 .PHONY: update-diagnosed
 .PHONY: validate
 
-EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc \
+EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
 	tests/validate/validate_diagnosed_camry.sh
 
@@ -449,6 +474,7 @@ EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams 
 # VPATH build.
 dist-hook:
 	@find "$(distdir)/tests" -type f \( -name '*.log' -o -name '*.trs' \) -exec rm -f {} +
+	@rm -rf "$(distdir)/tests/fuzz/out"
 
 # ---- data install: diagrams and data under $(pkgdatadir) ----
 install-data-local:
