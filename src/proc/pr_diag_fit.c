@@ -3,6 +3,7 @@
  * against the noise, consistency over the test, and adding the winner. */
 #include <assert.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -94,9 +95,9 @@ static int ev_make(pr_diag *D, ev *v, const dg_inst *extra, int nextra, bd_err *
   return v->text ? 0 : -1;
 }
 
-/* Run evaluations together (their jobs in parallel) over the calibration (validation 0) or
- * validation tests. */
-static int ev_run(pr_diag *D, ev *evs, int nev, int validation, bd_err *e) {
+/* Run evaluations together (their jobs in parallel, on at most threads threads; 0: D->jobs)
+ * over the calibration (validation 0) or validation tests. */
+static int ev_run(pr_diag *D, ev *evs, int nev, int validation, int threads, bd_err *e) {
   int total = 0;
   for (int i = 0; i < nev; i++) {
     evs[i].jobs = dg_jobs_for(D, validation, evs[i].text, evs[i].len, evs[i].watch,
@@ -109,7 +110,7 @@ static int ev_run(pr_diag *D, ev *evs, int nev, int validation, bd_err *e) {
   int k = 0;
   for (int i = 0; i < nev; i++)
     for (int j = 0; j < evs[i].njobs; j++) all[k++] = evs[i].jobs[j];
-  const int rc = dg_run(D, all, total, e);
+  const int rc = dg_run_n(D, all, total, threads, e);
   k = 0;
   for (int i = 0; i < nev; i++)
     for (int j = 0; j < evs[i].njobs; j++) evs[i].jobs[j] = all[k++];
@@ -140,13 +141,13 @@ static void ev_gather(const pr_diag *D, const ev *v, int w, double *out) {
 
 /* ---- statistics on the calibration vector ---------------------------------------------------- */
 
-/* Sum of squares of the residual of model sim: in the fit space (segment totals, g^2), and
- * on the measured grid (fuel rate, (g/s)^2) for the reported shares. */
-static double ss_of(const pr_diag *D, const double *sim) {
-  dg_agg(D, sim, D->tmpS);
+/* Sum of squares of the residual of model sim: in the fit space (segment totals, g^2; tmp:
+ * scratch, S), and on the measured grid (fuel rate, (g/s)^2) for the reported shares. */
+static double ss_of(const pr_diag *D, const double *sim, double *tmp) {
+  dg_agg(D, sim, tmp);
   double s = 0;
   for (long i = 0; i < D->S; i++) {
-    const double r = D->mseg[i] - D->tmpS[i];
+    const double r = D->mseg[i] - tmp[i];
     s += r * r;
   }
   return s;
@@ -161,16 +162,16 @@ static double ss1_of(const pr_diag *D, const double *sim) {
   return s;
 }
 
-/* Lag-1 autocorrelation of the fit-space residual, clamped to 0..0.95. */
-static double rho_of(const pr_diag *D, const double *sim) {
-  dg_agg(D, sim, D->tmpS);
+/* Lag-1 autocorrelation of the fit-space residual, clamped to 0..0.95 (tmp: scratch, S). */
+static double rho_of(const pr_diag *D, const double *sim, double *tmp) {
+  dg_agg(D, sim, tmp);
   double num = 0, den = 0, mean = 0;
-  for (long i = 0; i < D->Sseg; i++) mean += D->mseg[i] - D->tmpS[i];
+  for (long i = 0; i < D->Sseg; i++) mean += D->mseg[i] - tmp[i];
   mean /= (double)D->Sseg;
   for (long i = 0; i < D->Sseg; i++) {
-    const double r = D->mseg[i] - D->tmpS[i] - mean;
+    const double r = D->mseg[i] - tmp[i] - mean;
     den += r * r;
-    if (i) num += r * (D->mseg[i - 1] - D->tmpS[i - 1] - mean);
+    if (i) num += r * (D->mseg[i - 1] - tmp[i - 1] - mean);
   }
   const double rho = den > 0 ? num / den : 0;
   return rho < 0 ? 0 : rho > 0.95 ? 0.95 : rho;
@@ -193,6 +194,12 @@ typedef struct cand {
   int ok;
   unsigned at_bound;
   char why[160];
+  /* its calibration (possibly on a thread of its own, beside other candidates') */
+  int threads;                  /* simulations at once it may run */
+  long nsims;                   /* simulations it ran */
+  double *tmpS;                 /* scratch, S */
+  int rc;                       /* 0, or -1 with err */
+  bd_err err;
 } cand;
 
 /* A decay energy must show within the test too: its engine work is estimated as the
@@ -247,7 +254,7 @@ typedef struct calctx {
   double *best_sim;
   int failed;                   /* a simulation failed (an error) */
   int spent;                    /* the evaluation budget is spent (not an error) */
-  long sims0;                   /* D->sims at the start */
+  cand *k;                      /* the candidate (its simulation count and scratch) */
   bd_err *e;
 } calctx;
 
@@ -281,7 +288,8 @@ static int cal_eval(calctx *c, const double *th, double *sim, double *jc, const 
     rc = ev_make(D, &v[q], &in, 1, c->e);
     v[q].plain = 1;
   }
-  if (!rc) rc = ev_run(D, v, npts, 0, c->e);
+  if (!rc) rc = ev_run(D, v, npts, 0, c->k->threads, c->e);
+  for (int q = 0; q < npts; q++) c->k->nsims += v[q].njobs; /* the budget counts runs */
   if (!rc) {
     ev_gather(D, &v[0], -1, sim);
     for (long i = 0; i < D->N; i++) sim[i] += c->cur[i] - c->plain0[i];
@@ -311,7 +319,7 @@ static void steps_of(const calctx *c, const double *th, double *h) {
 }
 
 static void note_best(calctx *c, const double *th, const double *sim) {
-  const double ss = ss_of(c->D, sim);
+  const double ss = ss_of(c->D, sim, c->k->tmpS);
   if (ss < c->best_ss) {
     c->best_ss = ss;
     memcpy(c->best_v, th, sizeof c->best_v);
@@ -325,7 +333,7 @@ static void note_best(calctx *c, const double *th, const double *sim) {
 #define DG_CAL_SIMS 8
 
 static int over_budget(calctx *c) {
-  if (c->D->sims - c->sims0 >= DG_CAL_SIMS) c->spent = 1;
+  if (c->k->nsims >= DG_CAL_SIMS) c->spent = 1;
   return c->failed || c->spent;
 }
 
@@ -386,7 +394,7 @@ static int calibrate(pr_diag *D, cand *k, const double *cur, const double *plain
     if (var->cal & (1u << p)) c.idx[c.np++] = p;
   c.e = e;
   c.best_ss = INFINITY;
-  c.sims0 = D->sims;
+  c.k = k;
   c.sim = malloc(sizeof(double) * (size_t)D->N);
   c.best_sim = malloc(sizeof(double) * (size_t)D->N);
   c.jcache = malloc(sizeof(double) * (size_t)D->N * (size_t)(c.np ? c.np : 1));
@@ -415,11 +423,9 @@ static int calibrate(pr_diag *D, cand *k, const double *cur, const double *plain
     goto done;
   }
   for (int q = 0; q < c.np; q++) gsl_vector_set(x, (size_t)q, to_z(&c, q, c.v[c.idx[q]]));
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int info = 0;
+  int info = 0; /* GSL's error handler is off (calibrate_all) */
   if (gsl_multifit_nlinear_init(x, &fdf, w) == GSL_SUCCESS)
     gsl_multifit_nlinear_driver(DG_CAL_ITER, 1e-2, 1e-6, 1e-3, NULL, NULL, &info, w);
-  gsl_set_error_handler(old);
   if (c.failed) goto done;
   if (!isfinite(c.best_ss)) {
     bd_err_set(e, NULL, 0, "calibration of '%s' evaluated nothing", k->fx->name);
@@ -565,7 +571,9 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
       }
     }
     ev v;
-    if (ev_make(D, &v, in, n, e) || ev_run(D, &v, 1, 0, e)) {
+    const int rc1 = ev_make(D, &v, in, n, e) || ev_run(D, &v, 1, 0, k->threads, e);
+    k->nsims += v.njobs;
+    if (rc1) {
       ev_free(&v);
       goto done;
     }
@@ -611,7 +619,9 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
     dg_inst in = {k->fx, "", {0}, var->text_param, 0};
     memcpy(in.v, bv, sizeof in.v);
     ev v;
-    if (ev_make(D, &v, &in, 1, e) || ev_run(D, &v, 1, 0, e)) {
+    const int rc1 = ev_make(D, &v, &in, 1, e) || ev_run(D, &v, 1, 0, k->threads, e);
+    k->nsims += v.njobs;
+    if (rc1) {
       ev_free(&v);
       goto done;
     }
@@ -625,7 +635,7 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
     ev_free(&v);
     for (long i = 0; i < N; i++) k->sim[i] += cur[i];
   }
-  k->ss = ss_of(D, k->sim);
+  k->ss = ss_of(D, k->sim, k->tmpS);
   k->at_bound = 0;
   for (int p = 0; p < k->fx->nparam; p++) {
     if (!(var->cal & (1u << p))) continue;
@@ -644,7 +654,7 @@ done:
 /* ---- significance and consistency --------------------------------------------------------------- */
 
 static void judge(pr_diag *D, cand *k, const double *cur, double ss0) {
-  const double rho = rho_of(D, k->sim), ne = n_eff(D, rho);
+  const double rho = rho_of(D, k->sim, k->tmpS), ne = n_eff(D, rho);
   int np = 0;
   for (int p = 0; p < k->fx->nparam; p++) np += (k->fx->var[k->var].cal >> p) & 1u;
   k->share = ss0 > 0 ? (ss0 - k->ss) / ss0 : 0;
@@ -743,6 +753,69 @@ static void judge(pr_diag *D, cand *k, const double *cur, double ss0) {
   k->why[0] = '\0';
 }
 
+/* ---- calibrating the round's candidates side by side ----------------------------------------- */
+
+/* Each candidate's calibration is independent of the others' (all add to the same model
+ * before), so up to D->jobs of them run at once on threads of their own, each running its
+ * simulations one at a time when there are enough of them to share the CPUs, else on the
+ * CPUs left to it; every result is the same as one after the other (nothing is shared but the
+ * read-only tests and the simulation count). */
+typedef struct calpool {
+  pthread_mutex_t mu;
+  pr_diag *D;
+  cand *cands;
+  const int *sel;
+  int n, next;
+  const double *cur, *plain0;
+  double ss0;
+} calpool;
+
+static void *cal_worker(void *arg) {
+  calpool *p = arg;
+  for (;;) {
+    pthread_mutex_lock(&p->mu);
+    const int i = p->next < p->n ? p->next++ : -1;
+    pthread_mutex_unlock(&p->mu);
+    if (i < 0) return NULL;
+    cand *k = &p->cands[p->sel[i]];
+    k->tmpS = malloc(sizeof(double) * (size_t)p->D->S);
+    if (!k->tmpS) k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
+    else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err)))
+      judge(p->D, k, p->cur, p->ss0);
+    free(k->tmpS);
+    k->tmpS = NULL;
+  }
+}
+
+static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const double *cur,
+                         const double *plain0, double ss0, bd_err *e) {
+  if (n <= 0) return 0;
+  calpool p = {PTHREAD_MUTEX_INITIALIZER, D, cands, sel, n, 0, cur, plain0, ss0};
+  const int nt = D->jobs < n ? D->jobs : n;
+  for (int i = 0; i < n; i++) {
+    cand *k = &cands[sel[i]];
+    k->threads = D->jobs / nt > 1 ? D->jobs / nt : 1;
+    k->nsims = 0;
+    k->rc = 0;
+    k->err = (bd_err){0};
+  }
+  gsl_error_handler_t *old = gsl_set_error_handler_off(); /* once, for every thread */
+  pthread_t th[16];
+  int started = 0;
+  for (int i = 1; i < nt && i < 16; i++)
+    if (pthread_create(&th[started], NULL, cal_worker, &p) == 0) started++;
+  cal_worker(&p); /* this thread calibrates too */
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  gsl_set_error_handler(old);
+  for (int i = 0; i < n; i++)
+    if (cands[sel[i]].rc) {
+      *e = cands[sel[i]].err;
+      if (!e->set) bd_err_set(e, D->o.vehicle, 0, "calibration failed");
+      return -1;
+    }
+  return 0;
+}
+
 /* ---- the loop -------------------------------------------------------------------------------------- */
 
 static int considered(const pr_diag *D, const pr_effect *fx) {
@@ -809,7 +882,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
                                            : PR_DIAG_MAX_ADDED;
   int last_round_valid = 0;
   while (D->nadded < maxfx) {
-    const double ss0 = ss_of(D, cur), ss0_1 = ss1_of(D, cur);
+    const double ss0 = ss_of(D, cur, D->tmpS), ss0_1 = ss1_of(D, cur);
     for (long i = 0; i < N; i++) res[i] = D->meas[i] - cur[i];
     dg_agg(D, res, resS);
     /* probes: fuel effects unwired in one evaluation with the model, load effects one each */
@@ -859,7 +932,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       all[na++] = fev;
       if (nload) all[na++] = pev;
       for (int i = 0; i < nload; i++) all[na++] = lev[i];
-      err = ev_run(D, all, na, 0, e) != 0;
+      err = ev_run(D, all, na, 0, 0, e) != 0;
       na = 0;
       fev = all[na++];
       if (nload) pev = all[na++];
@@ -916,8 +989,8 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
         order[b] = order[b - 1];
         order[b - 1] = t;
       }
-    int best = -1, ncal = 0;
-    const double rho0 = rho_of(D, cur), ne0 = n_eff(D, rho0);
+    int best = -1, ncal = 0, sel[DG_TOP];
+    const double rho0 = rho_of(D, cur, D->tmpS), ne0 = n_eff(D, rho0);
     for (int a = 0; a < no; a++) {
       cand *k = &cands[order[a]];
       memcpy(k->v, k->v0, sizeof k->v);
@@ -934,18 +1007,17 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
                  bic_opt > -DG_BIC ? ", too little to become significant" : "");
         continue;
       }
-      ncal++;
+      sel[ncal++] = order[a];
+    }
+    if (calibrate_all(D, cands, sel, ncal, cur, plain0, ss0, e)) goto done;
+    for (int a = 0; a < ncal; a++) {
+      const cand *k = &cands[sel[a]];
       if (D->o.verbose)
-        fprintf(stderr, "diagnose: calibrating %s (%s; linear fit explains %.1f %%)\n",
-                k->fx->name, k->fx->var[k->var].label, 100 * k->lin_dss / ss0);
-      const long sims0 = D->sims;
-      if (calibrate(D, k, cur, plain0, e)) goto done;
-      judge(D, k, cur, ss0);
-      if (D->o.verbose)
-        fprintf(stderr, "diagnose:   %s: %.1f %% of the residual, BIC %+.1f (%ld simulations)%s%s\n",
-                k->fx->name, 100 * k->share, k->dbic, D->sims - sims0, k->ok ? ", accepted" : ": ",
-                k->why);
-      if (k->ok && (best < 0 || k->dbic < cands[best].dbic)) best = order[a];
+        fprintf(stderr, "diagnose: calibrating %s (%s; linear fit explains %.1f %%)\n"
+                "diagnose:   %s: %.1f %% of the residual, BIC %+.1f (%ld simulations)%s%s\n",
+                k->fx->name, k->fx->var[k->var].label, 100 * k->lin_dss / ss0, k->fx->name,
+                100 * k->share, k->dbic, k->nsims, k->ok ? ", accepted" : ": ", k->why);
+      if (k->ok && (best < 0 || k->dbic < cands[best].dbic)) best = sel[a];
     }
     for (int x = 0; x < pr_neffects; x++)
       if (considered(D, &pr_effects[x]) && !banned[x] &&
@@ -973,29 +1045,28 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
           acc[b - 1] = t;
         }
       if (nacc >= 2 && cands[acc[1]].dbic < DG_CLOSE * cands[acc[0]].dbic) {
-        double *saved = dg_state_save(D);
-        if (!saved) {
-          bd_err_set(e, NULL, 0, "out of memory");
-          goto done;
-        }
-        const double rho = rho_of(D, cur), ne = n_eff(D, rho);
-        double bh = INFINITY, walpha = 1;
-        int winner = best;
-        for (int a = 0; a < nacc; a++) {
-          cand *k = &cands[acc[a]];
+        /* each re-simulated with its traces learnt, all side by side */
+        char *texts[DG_CLOSE_N] = {0};
+        size_t lens[DG_CLOSE_N] = {0};
+        double *outs[DG_CLOSE_N] = {0};
+        int rc2 = 0;
+        for (int a = 0; a < nacc && !rc2; a++) {
+          const cand *k = &cands[acc[a]];
           dg_inst *in = &D->added[D->nadded];
           *in = (dg_inst){k->fx, "", {0}, k->fx->var[k->var].text_param, 1};
           memcpy(in->v, k->v, sizeof in->v);
-          D->nadded++;
-          int rc2 = dg_traces_reset(D, 0, e) ||
-                    dg_simulate(D, 0, D->added, D->nadded, 1, DG_ILC_ITER, 0, e);
-          D->nadded--;
-          if (!rc2) {
-            for (int q = 0; q < D->nf; q++) {
-              const dg_file *f = &D->f[q];
-              if (f->validation) continue;
-              for (long i = 0; i < f->na; i++) sig[f->off + i] = f->after[f->ai[i]];
-            }
+          if (!(texts[a] = dg_text(D, D->added, D->nadded + 1, &lens[a], e))) rc2 = -1;
+          else if (!(outs[a] = malloc(sizeof(double) * (size_t)N)))
+            rc2 = bd_err_set(e, NULL, 0, "out of memory");
+        }
+        if (!rc2) rc2 = dg_learn_many(D, (const char *const *)texts, lens, nacc, outs, e);
+        const double rho = rho_of(D, cur, D->tmpS), ne = n_eff(D, rho);
+        double bh = INFINITY, walpha = 1;
+        int winner = best;
+        for (int a = 0; a < nacc && !rc2; a++) {
+          cand *k = &cands[acc[a]];
+          memcpy(sig, outs[a], sizeof(double) * (size_t)N);
+          {
             int np = 0;
             for (int p = 0; p < k->fx->nparam; p++) np += (k->fx->var[k->var].cal >> p) & 1u;
             /* the re-simulated change is a signature too: its amplitude refitted (within the
@@ -1032,12 +1103,12 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
               walpha = al;
             }
           }
-          if (dg_state_restore(D, saved, e) || rc2) {
-            free(saved);
-            goto done;
-          }
         }
-        free(saved);
+        for (int a = 0; a < nacc; a++) {
+          free(texts[a]);
+          free(outs[a]);
+        }
+        if (rc2) goto done;
         best = winner;
         if (best >= 0 && walpha != 1) { /* its refitted amplitude */
           cand *k = &cands[best];
@@ -1094,11 +1165,11 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
     }
     /* re-simulated, it must still fit better (in the fit space: second by second the
      * learnt traces' timing moves the fuel about as much as a small effect does) */
-    if (!(ss_of(D, cur) < ss0)) {
+    if (!(ss_of(D, cur, D->tmpS) < ss0)) {
       if (D->o.verbose)
         fprintf(stderr, "diagnose:   %s: re-simulated with its trace learnt, it fits worse "
                 "(segments %.4g -> %.4g, samples %.4g -> %.4g); not added\n", k->fx->name, ss0,
-                ss_of(D, cur), ss0_1, ss1_of(D, cur));
+                ss_of(D, cur, D->tmpS), ss0_1, ss1_of(D, cur));
       D->nadded--;
       r->nadded--;
       memcpy(cur, res, sizeof(double) * (size_t)N);

@@ -85,6 +85,7 @@ typedef struct dg_job {
   int plain;                   /* follow the trace the test's driver followed (the measured
                                   speed, or a nominal cycle: dg_file.nominal), not the learnt
                                   one */
+  const char *cycle;           /* a trace of its own to follow (NULL: the file's) */
   /* results */
   double *sim;                 /* fuel on the run's samples i0..i1, g/s */
   double *probe[PR_MAX_WATCH]; /* fuel x probe output on the same grid, g/s */
@@ -112,7 +113,7 @@ struct pr_diag {
   double *mseg;                /* measured fuel of each segment, g */
   double *tmpS;                /* scratch, S */
   int jobs;
-  long sims;
+  _Atomic long sims;           /* simulations run (calibrations count from threads) */
   int nadded;
   dg_inst added[PR_DIAG_MAX_ADDED];
   char tmpdir[4096];           /* holds the cycle files */
@@ -128,6 +129,8 @@ int dg_insert(const pr_diag *D, pr_edit *ed, const dg_inst *in, bd_err *e);
 char *dg_text(const pr_diag *D, const dg_inst *in, int n, size_t *len, bd_err *e);
 /* Run jobs (in parallel, D->jobs at a time). -1 with e set from the first failed job. */
 int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e);
+/* The same on at most threads threads (D->jobs when threads <= 0). */
+int dg_run_n(pr_diag *D, dg_job *jobs, int n, int threads, bd_err *e);
 void dg_job_free(dg_job *j);
 /* Jobs for every run of the files selected (validation 0 or 1), with text and watches;
  * *n set. malloc'd array. */
@@ -143,6 +146,12 @@ int dg_simulate(pr_diag *D, int validation, const dg_inst *insts, int ninsts, in
  * nominal trace when the model (diagram text) driving it reproduces the measured speed more
  * closely. */
 int dg_choose_start(pr_diag *D, int validation, const char *text, size_t len, bd_err *e);
+/* Learn V models' driver traces on the calibration tests side by side, each from where
+ * learning starts, as dg_traces_reset then dg_simulate(..., 1, DG_ILC_ITER, 0) would one after
+ * the other; out[v] (D->N) gets model v's fuel on the calibration vector (g/s). The files' own
+ * traces and samples stay as they were. */
+int dg_learn_many(pr_diag *D, const char *const *text, const size_t *len, int V, double **out,
+                  bd_err *e);
 /* Fuel on the measured grid of job j's run into dst (per sample of file, NAN outside runs). */
 void dg_scatter(const pr_diag *D, const dg_job *j, const double *src, double *dst);
 /* Estimate each selected file's measurement chain from kept jobs; then resample them. */

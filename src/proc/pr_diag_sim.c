@@ -26,18 +26,27 @@ static const char *base_name(const char *p) {
 /* Write run r of file f's driver trace (f->u), or with plain the trace its test's driver
  * followed as far as it is known (the measured speed f->vm, or the nominal cycle f->unom for
  * a run learnt from it), as a cycle CSV. */
+static int write_trace(pr_diag *D, dg_file *f, int r, const double *y, const char *what,
+                       const char *tag, char **dst, bd_err *e);
+
 static int write_cycle(pr_diag *D, dg_file *f, int r, int plain, bd_err *e) {
+  const double *y = !plain ? f->u[r] : f->nominal[r] ? f->unom[r] : f->vm[r];
+  return write_trace(D, f, r, y,
+                     !plain ? "driver trace" : f->nominal[r] ? "nominal cycle" : "measured speed",
+                     plain ? "_measured" : "", plain ? &f->plain[r] : &f->cycle[r], e);
+}
+
+/* Write trace y of run r of file f as the cycle CSV <tmpdir>/f<k>_run<r><tag>.csv, its path in
+ * *dst (registered for removal on the first write). */
+static int write_trace(pr_diag *D, dg_file *f, int r, const double *y, const char *what,
+                       const char *tag, char **dst, bd_err *e) {
   char path[4200];
-  snprintf(path, sizeof path, "%s/f%d_run%d%s.csv", D->tmpdir, (int)(f - D->f), r + 1,
-           plain ? "_measured" : "");
-  char **dst = plain ? &f->plain[r] : &f->cycle[r];
+  snprintf(path, sizeof path, "%s/f%d_run%d%s.csv", D->tmpdir, (int)(f - D->f), r + 1, tag);
   if (!*dst) bd_tmp_add(path, 0); /* removed on signals too (rewritten under the same name) */
   FILE *o = fopen(path, "w");
   if (!o) return bd_err_set(e, path, 0, "cannot write the trace: %s", strerror(errno));
-  fprintf(o, "# %s for %s, run %d (file time %.3f s at t = 0)\ntime[s],speed[m/s]\n",
-          !plain ? "driver trace" : f->nominal[r] ? "nominal cycle" : "measured speed", f->m.path,
-          r + 1, f->m.run[r].t0);
-  const double *y = !plain ? f->u[r] : f->nominal[r] ? f->unom[r] : f->vm[r];
+  fprintf(o, "# %s for %s, run %d (file time %.3f s at t = 0)\ntime[s],speed[m/s]\n", what,
+          f->m.path, r + 1, f->m.run[r].t0);
   for (long k = 0; k < f->nu[r]; k++) fprintf(o, "%.9g,%.9g\n", f->tk[r][k], y[k]);
   const int bad = ferror(o);
   if (fclose(o) != 0 || bad) return bd_err_set(e, path, 0, "cannot write the trace");
@@ -457,7 +466,10 @@ static void job_exec(dg_job *j) {
   pr_vehicle v = {D->o.vehicle, D->o.registry, set, ns, NULL, j->text, j->len};
   v.max_steps = D->o.max_steps;
   const double stop = run->t1 - run->t0;
-  pr_model *pm = pr_model_load(&v, j->plain ? f->plain[j->run] : f->cycle[j->run], stop,
+  pr_model *pm = pr_model_load(&v, j->cycle   ? j->cycle
+                                   : j->plain ? f->plain[j->run]
+                                              : f->cycle[j->run],
+                               stop,
                                &j->err);
   if (!pm) {
     j->rc = -1;
@@ -501,10 +513,13 @@ static double wall_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e) {
+int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e) { return dg_run_n(D, jobs, n, 0, e); }
+
+int dg_run_n(pr_diag *D, dg_job *jobs, int n, int threads, bd_err *e) {
   const double t0 = wall_s();
   pool p = {PTHREAD_MUTEX_INITIALIZER, jobs, n, 0};
-  const int nt = D->jobs < n ? D->jobs : n;
+  if (threads <= 0 || threads > D->jobs) threads = D->jobs;
+  const int nt = threads < n ? threads : n;
   pthread_t th[16];
   int started = 0;
   for (int i = 1; i < nt && i < 16; i++)
@@ -903,4 +918,165 @@ void dg_after_is_before(pr_diag *D, int validation) {
     if (f->wa) memcpy(f->wa, f->wb, n);
     if (f->ga) memcpy(f->ga, f->gb, n);
   }
+}
+
+/* ---- several models learnt side by side ------------------------------------------------------ */
+
+/* One model's learning in dg_learn_many: its traces per calibration job (the jobs' order). */
+typedef struct lrn {
+  dg_job *jobs;
+  int n;
+  double **u, **ub, *rms;  /* trace, best trace and its speed error per job */
+  char **path;             /* its cycle files */
+  int active;              /* its jobs are to be run (again) */
+} lrn;
+
+/* dg_ilc_update on model l's traces: they stand in for the files' own while it runs. */
+static int lrn_update(pr_diag *D, lrn *l, int update, int *last_best, bd_err *e) {
+  for (int j = 0; j < l->n; j++) {
+    dg_file *f = &D->f[l->jobs[j].file];
+    const int r = l->jobs[j].run;
+    double *tu = f->u[r], *tb = f->ubest[r], tr = f->urms[r];
+    f->u[r] = l->u[j], f->ubest[r] = l->ub[j], f->urms[r] = l->rms[j];
+    l->u[j] = tu, l->ub[j] = tb, l->rms[j] = tr;
+  }
+  const int rc = dg_ilc_update(D, l->jobs, l->n, update, last_best, e);
+  for (int j = 0; j < l->n; j++) { /* and back */
+    dg_file *f = &D->f[l->jobs[j].file];
+    const int r = l->jobs[j].run;
+    double *tu = f->u[r], *tb = f->ubest[r], tr = f->urms[r];
+    f->u[r] = l->u[j], f->ubest[r] = l->ub[j], f->urms[r] = l->rms[j];
+    l->u[j] = tu, l->ub[j] = tb, l->rms[j] = tr;
+  }
+  return rc;
+}
+
+static int lrn_write(pr_diag *D, lrn *l, int v, int best, bd_err *e) {
+  char tag[32];
+  snprintf(tag, sizeof tag, "_model%d", v + 1);
+  for (int j = 0; j < l->n; j++) {
+    dg_file *f = &D->f[l->jobs[j].file];
+    if (write_trace(D, f, l->jobs[j].run, best ? l->ub[j] : l->u[j], "driver trace", tag,
+                    &l->path[j], e))
+      return -1;
+    l->jobs[j].cycle = l->path[j];
+  }
+  return 0;
+}
+
+/* Run the jobs of every active model together. */
+static int lrn_run(pr_diag *D, lrn *L, int V, bd_err *e) {
+  int total = 0;
+  for (int v = 0; v < V; v++) total += L[v].active ? L[v].n : 0;
+  if (!total) return 0;
+  dg_job *all = malloc(sizeof *all * (size_t)total);
+  if (!all) return bd_err_set(e, NULL, 0, "out of memory");
+  int k = 0;
+  for (int v = 0; v < V; v++)
+    for (int j = 0; L[v].active && j < L[v].n; j++) all[k++] = L[v].jobs[j];
+  const int rc = dg_run(D, all, total, e);
+  k = 0;
+  for (int v = 0; v < V; v++)
+    for (int j = 0; L[v].active && j < L[v].n; j++) L[v].jobs[j] = all[k++];
+  free(all);
+  return rc;
+}
+
+int dg_learn_many(pr_diag *D, const char *const *text, const size_t *len, int V, double **out,
+                  bd_err *e) {
+  lrn *L = calloc((size_t)(V > 0 ? V : 1), sizeof *L);
+  if (!L) return bd_err_set(e, NULL, 0, "out of memory");
+  int rc = -1;
+  const int iters = DG_ILC_ITER;
+  for (int v = 0; v < V; v++) {
+    lrn *l = &L[v];
+    if (!(l->jobs = dg_jobs_for(D, 0, text[v], len[v], NULL, 0, 1, 0, &l->n))) goto oom;
+    const size_t m = (size_t)(l->n ? l->n : 1);
+    l->u = calloc(m, sizeof *l->u);
+    l->ub = calloc(m, sizeof *l->ub);
+    l->rms = calloc(m, sizeof *l->rms);
+    l->path = calloc(m, sizeof *l->path);
+    if (!l->u || !l->ub || !l->rms || !l->path) goto oom;
+    for (int j = 0; j < l->n; j++) { /* learning starts where the model before's did */
+      const dg_file *f = &D->f[l->jobs[j].file];
+      const int r = l->jobs[j].run;
+      l->u[j] = malloc(sizeof(double) * (size_t)f->nu[r]);
+      l->ub[j] = malloc(sizeof(double) * (size_t)f->nu[r]);
+      if (!l->u[j] || !l->ub[j]) goto oom;
+      memcpy(l->u[j], f->u0[r], sizeof(double) * (size_t)f->nu[r]);
+      memcpy(l->ub[j], f->u0[r], sizeof(double) * (size_t)f->nu[r]);
+      l->rms[j] = INFINITY;
+    }
+    if (lrn_write(D, l, v, 0, e)) goto done;
+    l->active = 1;
+  }
+  if (lrn_run(D, L, V, e)) goto done;
+  /* as dg_simulate: update after each run; after the last, the best trace's run */
+  for (int it = 0; it <= iters; it++) {
+    for (int v = 0; v < V; v++) {
+      lrn *l = &L[v];
+      if (!l->active) continue;
+      int last_best = 0;
+      if (lrn_update(D, l, it < iters, &last_best, e)) goto done;
+      if (it == iters && last_best) { /* the traces just run are the best */
+        l->active = 0;
+        continue;
+      }
+      for (int j = 0; j < l->n; j++) dg_job_free(&l->jobs[j]);
+      free(l->jobs);
+      const int n0 = l->n;
+      if (!(l->jobs = dg_jobs_for(D, 0, text[v], len[v], NULL, 0, 1, 0, &l->n))) {
+        l->n = n0; /* its traces are freed below */
+        goto oom;
+      }
+      assert(l->n == n0);
+      if (lrn_write(D, l, v, it == iters, e)) goto done;
+    }
+    if (lrn_run(D, L, V, e)) goto done;
+  }
+  for (int v = 0; v < V; v++) {
+    lrn *l = &L[v];
+    for (int j = 0; j < l->n; j++) {
+      if (l->jobs[j].rc) {
+        *e = l->jobs[j].err;
+        goto done;
+      }
+      dg_resample(D, &l->jobs[j]);
+    }
+    for (int k = 0; k < D->nf; k++) {
+      const dg_file *f = &D->f[k];
+      if (f->validation) continue;
+      for (long a = 0; a < f->na; a++)
+        for (int j = 0; j < l->n; j++)
+          if (l->jobs[j].file == k && l->jobs[j].run == f->arun[a]) {
+            out[v][f->off + a] = l->jobs[j].sim[f->ai[a] - f->m.run[f->arun[a]].i0];
+            break;
+          }
+    }
+  }
+  rc = 0;
+  goto done;
+oom:
+  bd_err_set(e, NULL, 0, "out of memory");
+done:
+  for (int v = 0; v < V; v++) {
+    lrn *l = &L[v];
+    for (int j = 0; j < l->n; j++) {
+      if (l->jobs) dg_job_free(&l->jobs[j]);
+      if (l->u) free(l->u[j]);
+      if (l->ub) free(l->ub[j]);
+      if (l->path && l->path[j]) {
+        unlink(l->path[j]);
+        bd_tmp_remove(l->path[j]);
+        free(l->path[j]);
+      }
+    }
+    free(l->jobs);
+    free(l->u);
+    free(l->ub);
+    free(l->rms);
+    free(l->path);
+  }
+  free(L);
+  return rc;
 }

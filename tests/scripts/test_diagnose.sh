@@ -54,6 +54,16 @@ for s in (d["before"], d["after"]):
     assert [p["phase"] for p in s["phases"]] == ["bag1", "bag2"], s["phases"]
     assert len(s["modes"]) == 4 and len(s["speed_bands"]) == 5
 PY
+# candidates calibrated and re-simulated side by side give what one after the other gives
+"$ALPHASIM" diagnose "$car" "$tmp/acc.csv" --data "$data" --json --jobs 1 \
+  --effects accessory_load,cold_start,tc_slip,road_grade,spin_loss \
+  >"$tmp/acc1.json" 2>"$tmp/err" || fail "diagnose --jobs 1: $(cat "$tmp/err")"
+python3 - "$tmp/acc.json" "$tmp/acc1.json" <<'PY' && ok "--jobs 1 and --jobs 2 give the same result" || fail "results depend on --jobs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop("diagram"), b.pop("diagram")
+assert a == b, [k for k in a if a[k] != b.get(k)]
+PY
 [ "$(cksum <"$car")" = "$sum0" ] && ok "the input diagram is untouched" || fail "input changed"
 dx=$tmp/d/vehicles/car_dx.xml
 grep -q '<block name="accessory_load" type="accessory_load">' "$dx" && ok "-o holds the effect block" \
