@@ -281,6 +281,7 @@ error_tests = \
 	tests/errors/effect_scale_not_positive.xml \
 	tests/errors/empty_csv.xml \
 	tests/errors/engine_map_negative_fuel.xml \
+	tests/errors/expr_long_quoted.xml \
 	tests/errors/expr_power_too_deep.xml \
 	tests/errors/inport_default_empty.xml \
 	tests/errors/inport_default_not_scalar.xml \

@@ -30,6 +30,8 @@ typedef struct bd_opts {
   const char *step;
   const char *start;
   const char *stop;
+  const char *times_from;          /* where step/start/stop come from, for messages (NULL:
+                                      "command line"; a procedure names the diagram) */
   const char *decimation;          /* log every Nth major step */
   const char *output;              /* CSV path for the log (overrides <logging file>) */
   const char *text;                /* the root diagram's XML in memory (NULL: read the file):

@@ -543,7 +543,8 @@ static int setting(bd_model *m, const char *cli, const char *xml, double def, co
     *out = def;
     return 0;
   }
-  const char *file = cli ? "command line" : m->nl->root->file;
+  const char *file = !cli ? m->nl->root->file : m->opts.times_from ? m->opts.times_from
+                                                                     : "command line";
   int line = cli ? 0 : s->line;
   if (bd_eval_root_expr(m, text, file, line, out, e)) {
     char msg[BD_ERR_MAX];
@@ -607,7 +608,9 @@ int bd_solver_settings(bd_model *m, bd_err *e) {
   if (setting(m, NULL, s->rtol, 1e-6, "rtol", &m->rtol, e)) return -1;
   if (setting(m, NULL, s->atol, 1e-9, "atol", &m->atol, e)) return -1;
   if (setting(m, NULL, s->max_step, 0, "max_step", &m->max_step, e)) return -1;
-  const char *f = o->step || o->start || o->stop ? "command line" : r->file;
+  const char *f = !(o->step || o->start || o->stop) ? r->file
+                  : o->times_from                    ? o->times_from
+                                                     : "command line";
   int l = o->step || o->start || o->stop ? 0 : s->line;
   if (!(m->h > 0)) return bd_err_set(e, f, l, "bad solver settings: step must be > 0 (got %g)", m->h);
   if (!(m->t1 >= m->t0))

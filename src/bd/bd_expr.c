@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bd_err.h"
 #include "bd_units.h"
 
 #define EXPR_MAX_ELEMS 10000000
@@ -55,7 +56,13 @@ static int fail(eparse *s, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  snprintf(s->msg, s->n, "%s (at column %d of '%s')", buf, (int)(s->p - s->text) + 1, s->text);
+  /* the expression around the column, not all of it (a message quotes at most BD_ERR_QUOTE
+   * bytes of the file) */
+  const size_t at = (size_t)(s->p - s->text);
+  size_t from = at > BD_ERR_QUOTE / 2 ? at - BD_ERR_QUOTE / 2 : 0;
+  while (from > 0 && ((unsigned char)s->text[from] & 0xC0) == 0x80) from--;
+  snprintf(s->msg, s->n, "%s (at column %d of '%s%s')", buf, (int)at + 1, from ? "..." : "",
+           BD_QUOTE(s->text + from));
   return -1;
 }
 

@@ -57,10 +57,16 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
   a->o.registry = bk_registry;
   optind = 1;
   opterr = 0;
-  int c;
-  while ((c = getopt_long(argc, argv, "o:l:s:qh", lo, NULL)) != -1) {
-    if (!allow_run_opts && c != 's' && c != 'h' && c != 'q' && c != '?' && c != 6)
-      return cli_usage_error(cmd, "option '%s' is for 'alphasim run'", argv[optind - 1]);
+  int c, li = -1;
+  while ((c = getopt_long(argc, argv, "o:l:s:qh", lo, &li)) != -1) {
+    if (!allow_run_opts && c != 's' && c != 'h' && c != 'q' && c != '?' && c != 6) {
+      /* the option's name, not its argument (which getopt has already stepped over) */
+      char name[40];
+      if (c > 32 && c < 127) snprintf(name, sizeof name, "-%c", c);
+      else snprintf(name, sizeof name, "--%s", li >= 0 ? lo[li].name : "?");
+      return cli_usage_error(cmd, "option '%s' is for 'alphasim run'", name);
+    }
+    li = -1;
     switch (c) {
       case 'o': a->o.output = optarg; break;
       case 'l': cli_strs_add(&a->log, optarg); break;

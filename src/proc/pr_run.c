@@ -95,6 +95,7 @@ pr_model *pr_model_load(const pr_vehicle *v, const char *cycle_csv, double stop_
   o.nset = v->nset + 1;
   o.start = start;
   o.stop = stop;
+  o.times_from = v->path; /* the procedure's times, the diagram's step */
   o.step = v->step;
   o.text = v->text;
   o.text_len = v->text_len;

@@ -240,7 +240,8 @@ budget_refused "--max-steps 0" "max-steps '0'" "$ALPHASIM" run "$tmp/steps.xml" 
 budget_refused "--max-steps 2.5" "max-steps '2.5'" "$ALPHASIM" check "$tmp/steps.xml" --max-steps 2.5
 # the procedures' runs have the budget too (refused at load, before the first cycle runs)
 vehicle=$top_srcdir/diagrams/vehicles/camry_2018.xml
-budget_refused "test --max-steps 1000" "exceed the step budget of 1000 steps" \
+# a procedure's runs name the diagram (their times are the cycle's, not the command line's)
+budget_refused "test --max-steps 1000" "camry_2018.xml: bad solver settings: .* exceed the step budget of 1000 steps" \
   "$ALPHASIM" test "$vehicle" --cycle hwfet --max-steps 1000 --data "$top_srcdir/data"
 budget_refused "synth --max-steps 1000" "exceed the step budget of 1000 steps" \
   "$ALPHASIM" synth "$vehicle" --cycle udds --effect road_grade -o "$tmp/run/m.csv" \

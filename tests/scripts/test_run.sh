@@ -97,6 +97,13 @@ printf '<diagram format="1"><subsystem name="s" src="."/></diagram>\n' >"$tmp/di
 # usage errors
 "$ALPHASIM" run >/dev/null 2>&1; [ $? -eq 2 ] && ok "no model: status 2" || fail "no model"
 "$ALPHASIM" run "$tmp/m.xml" --bogus >/dev/null 2>&1; [ $? -eq 2 ] && ok "bad option: status 2" || fail "bad option"
+# an option of run given to check names the option, not its argument
+for opt in "--stop 5" "--stop=5" "-o x.csv"; do
+  # shellcheck disable=SC2086
+  "$ALPHASIM" check "$tmp/m.xml" $opt >/dev/null 2>"$tmp/err"
+  [ $? -eq 2 ] && grep -q "option '${opt%%[ =]*}' is for 'alphasim run'" "$tmp/err" \
+    && ok "check $opt: $(cat "$tmp/err")" || fail "check $opt: $(cat "$tmp/err")"
+done
 "$ALPHASIM" frobnicate >/dev/null 2>&1; [ $? -eq 2 ] && ok "unknown command: status 2" || fail "unknown command"
 "$ALPHASIM" --version | grep -q '^alphasim ' && ok "--version" || fail "--version"
 
