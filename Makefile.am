@@ -194,7 +194,8 @@ CSV_LOG_COMPILER = $(SHELL) $(srcdir)/tests/scripts/regress.sh
 # no frame pointers, so the suppressions need whole stacks (fast_unwind_on_malloc=0).
 AM_TESTS_ENVIRONMENT = ALPHASIM=$(abs_builddir)/alphasim; top_srcdir=$(abs_top_srcdir); \
 	LSAN_OPTIONS="suppressions=$(abs_top_srcdir)/tests/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0$${LSAN_OPTIONS:+:$$LSAN_OPTIONS}"; \
-	REGRESS_OUT=$(abs_builddir)/tests/regress; export ALPHASIM top_srcdir LSAN_OPTIONS REGRESS_OUT;
+	REGRESS_OUT=$(abs_builddir)/tests/regress; TEST_STACK_KB=$(TEST_STACK_KB); \
+	export ALPHASIM top_srcdir LSAN_OPTIONS REGRESS_OUT TEST_STACK_KB;
 
 unit_tests =
 unit_tests += tests/unit/test_units

@@ -38,9 +38,14 @@ AC_ARG_ENABLE([sanitizers],
   [AS_HELP_STRING([--enable-sanitizers], [build with AddressSanitizer + UndefinedBehaviorSanitizer])],
   [], [enable_sanitizers=no])
 SAN_CFLAGS=
+dnl the stack test_limits.sh gives the deepest evaluations, KiB: ASan's frames (redzones around
+dnl every local array) are several times larger, so a sanitized build gets the default 8 MiB
+TEST_STACK_KB=1024
 AS_IF([test "x$enable_sanitizers" = xyes],
-  [SAN_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"])
+  [SAN_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+   TEST_STACK_KB=8192])
 AC_SUBST([SAN_CFLAGS])
+AC_SUBST([TEST_STACK_KB])
 
 dnl `make fuzz`: clang with libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer
 dnl (Debian: clang libclang-rt-dev); optional, the target says when it is missing.

@@ -340,7 +340,7 @@ static int parse_brackets(eparse *s, bd_vec *out) {
       }
       v = nv;
     }
-    memcpy(v + n, e.v, sizeof(double) * (size_t)e.n);
+    if (e.n > 0) memcpy(v + n, e.v, sizeof(double) * (size_t)e.n); /* [] has no data */
     n += e.n;
     cur_row += e.n;
     bd_vec_free(&e);

@@ -23,7 +23,8 @@ n=0
 for e in '[1 2; 3 4] * a' 'linspace(0, 1, 5) .^ 2' 'min(v) + max(v) - sum(M) / numel(v)' \
          '100[lb] * 9.81' '2^3^2' '-(-a) ^ -2' 'atan2(1, 2) + hypot(3, 4) + pow(2, 10)' \
          'round(2.5) + floor(-1.5) + ceil(0.2) + abs(-3)' '[a, 2*a; v(1), 1e-3]' \
-         'sqrt(exp(log(log10(1000))))' '((((a))))' '1/0' 'M * v'; do
+         'sqrt(exp(log(log10(1000))))' '((((a))))' '1/0' 'M * v' \
+         '+[70-[]]'; do  # the last: a fuzz finding (an empty operand in brackets)
   n=$((n + 1)); printf '%s' "$e" >"$c/expr/hand_$n"
 done
 

@@ -9,6 +9,9 @@ fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 ok() { echo "ok: $*"; }
 check_error="$top_srcdir/tests/scripts/check-error.sh"
+# the stack the deepest evaluations must fit: 1 MiB (configure's TEST_STACK_KB; a sanitized
+# build, whose frames are several times larger, gets the default 8 MiB)
+stack_kb=${TEST_STACK_KB:-1024}
 
 # Run the generated error case $1 through check-error.sh (exit 2, one FILE:LINE line, for both
 # check and run), within a time limit: a crash, a hang or another message fails.
@@ -73,8 +76,8 @@ awk 'BEGIN { n = 200; print "<diagram name=\"x\" format=\"1\">"
   print "  <param name=\"p" n "\" value=\"1\"/>"
   print "  <block name=\"c\" type=\"constant\"><param name=\"value\" value=\"p0\"/></block>"
   print "</diagram>" }' >"$tmp/chain_ok.xml"
-(ulimit -s 1024 2>/dev/null; "$ALPHASIM" check -q "$tmp/chain_ok.xml") >"$tmp/out" 2>&1 \
-  && ok "a chain of 200 parameters loads on a 1 MB stack" || fail "chain of 200: $(cat "$tmp/out")"
+(ulimit -s "$stack_kb" 2>/dev/null; "$ALPHASIM" check -q "$tmp/chain_ok.xml") >"$tmp/out" 2>&1 \
+  && ok "a chain of 200 parameters loads on a $stack_kb KiB stack" || fail "chain of 200: $(cat "$tmp/out")"
 # the expressions along a chain are bounded in all: 250 links of 60 parentheses each (15,000
 # levels) overflowed the stack; the limit (1,024 levels) is reached at the 17th link
 awk 'BEGIN { n = 250; o = ""; c = ""; for (k = 0; k < 60; k++) { o = o "("; c = c ")" }
@@ -95,8 +98,8 @@ for spec in "250 1" "15 31"; do
     print "  <param name=\"p" n "\" value=\"1\"/>"
     print "  <block name=\"c\" type=\"constant\"><param name=\"value\" value=\"p0\"/></block>"
     print "</diagram>" }' >"$tmp/deep_ok.xml"
-  (ulimit -s 1024 2>/dev/null; "$ALPHASIM" check -q "$tmp/deep_ok.xml") >"$tmp/out" 2>&1 \
-    && ok "$1 links of $2 nested calls load on a 1 MB stack" \
+  (ulimit -s "$stack_kb" 2>/dev/null; "$ALPHASIM" check -q "$tmp/deep_ok.xml") >"$tmp/out" 2>&1 \
+    && ok "$1 links of $2 nested calls load on a $stack_kb KiB stack" \
     || fail "$1 links of $2 nested calls: $(head -c 300 "$tmp/out")"
 done
 # a string parameter reached through a long chain of refs

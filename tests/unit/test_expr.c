@@ -90,6 +90,9 @@ int main(void) {
   CHECK(evv("[10 20][mph]", v, 8) == -1); /* units go on numbers */
   CHECK(evv("[10[mph] 20[mph]]", v, 8) == 2 && fabs(v[1] - 8.9408) < 1e-12);
   CHECK(evv("[]", v, 8) == 0);
+  CHECK(evv("+[70-[]]", v, 8) == 0); /* an empty operand inside brackets (a fuzz finding:
+                                        memcpy from NULL under UBSan) */
+  CHECK(evv("[1 [] 2]", v, 8) == 2 && v[1] == 2);
   CHECK_NEAR(ev("bp(3)"), 4, 0);                  /* 1-based indexing of a parameter */
   CHECK(evv("[bp(1) bp]", v, 8) == 4 && v[0] == 1 && v[3] == 4);
   CHECK(evv("bp([3 1])", v, 8) == 2 && v[0] == 4 && v[1] == 1);
