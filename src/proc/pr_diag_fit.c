@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_multifit.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 
@@ -50,6 +51,15 @@
 #define DG_TOP 4
 #define DG_TOP_FRAC 0.3
 #define DG_CAL_GAIN 3.0
+/* From the second effect on, each candidate is judged with the amplitudes of the effects
+ * already added refitted with it (bounded linear least squares on their changes): the first
+ * effect of two that act in the same places takes some of the second's share, which the
+ * second alone then cannot show. An amplitude moves by at most these factors. */
+#define DG_REFIT_LO 0.25
+#define DG_REFIT_HI 2.0
+/* ... and the refit is kept only when it moves one of them by more than this fraction (else
+ * the candidate stays as calibrated: its amplitude is not rescaled for a linear gain alone). */
+#define DG_REFIT_MIN 0.02
 /* Calibration: GSL trust-region Levenberg-Marquardt, at most this many iterations. */
 #define DG_CAL_ITER 6
 
@@ -191,6 +201,9 @@ typedef struct cand {
   double v[PR_FX_MAXP];
   double *sim;                  /* model with it, on the calibration vector */
   double ss, dbic, share, d_fuel_pct;
+  double refit[PR_DIAG_MAX_ADDED]; /* factors on the added effects' amplitudes fitted with it */
+  int nrefit;
+  double own_sum;               /* refitted: its own change of the fuel (sum on the vector) */
   int ok;
   unsigned at_bound;
   char why[160];
@@ -665,7 +678,8 @@ static void judge(pr_diag *D, cand *k, const double *cur, double ss0) {
     ss_ += cur[i];
     meas += D->meas[i];
   }
-  k->d_fuel_pct = meas > 0 ? 100 * (sm - ss_) / meas : 0;
+  /* its own change (refitted with the added ones, what they change is theirs) */
+  k->d_fuel_pct = meas > 0 ? 100 * (k->nrefit ? k->own_sum : sm - ss_) / meas : 0;
   k->ok = 0;
   if (!(k->ss < ss0)) {
     snprintf(k->why, sizeof k->why, "calibrated, it explains nothing of the residual");
@@ -753,6 +767,209 @@ static void judge(pr_diag *D, cand *k, const double *cur, double ss0) {
   k->why[0] = '\0';
 }
 
+/* ---- the effects already added, refitted with a candidate ------------------------------------ */
+
+/* The effects added so far: each one's change of the model on the calibration vector (as
+ * re-simulated when it was added, scaled by later refits), its amplitude parameters and
+ * their bounds. */
+typedef struct added_set {
+  int n;
+  double *contrib[PR_DIAG_MAX_ADDED];
+  int amp[PR_DIAG_MAX_ADDED], amp2[PR_DIAG_MAX_ADDED];
+} added_set;
+
+/* The range of factors f on an amplitude v with bounds lo..hi (both of a pair's amplitudes
+ * scale together). */
+static void factor_range(double v, double lo, double hi, double *flo, double *fhi) {
+  if (v > 0) {
+    *flo = fmax(*flo, lo / v);
+    *fhi = fmin(*fhi, hi / v);
+  } else if (v < 0) {
+    *flo = fmax(*flo, hi / v);
+    *fhi = fmin(*fhi, lo / v);
+  }
+}
+
+/* Bounded linear least squares: beta (P) minimising |y - X beta| (X: S x P, row-major) with
+ * lo <= beta <= hi, by an active set (the worst variable outside its range fixed at its bound,
+ * the rest solved again); beta holds the values of fixed variables on entry. 0, or -1 when
+ * GSL fails or runs out of memory. */
+static int bounded_ls(long S, int P, const double *X, const double *y, const double *lo,
+                      const double *hi, double *beta) {
+  int fixed[1 + PR_DIAG_MAX_ADDED] = {0};
+  assert(P <= 1 + PR_DIAG_MAX_ADDED);
+  for (int pass = 0; pass <= P; pass++) {
+    int nf = 0, map[1 + PR_DIAG_MAX_ADDED];
+    for (int q = 0; q < P; q++)
+      if (!fixed[q]) map[nf++] = q;
+    if (nf > 0) {
+      gsl_matrix *M = gsl_matrix_alloc((size_t)S, (size_t)nf);
+      gsl_vector *yy = gsl_vector_alloc((size_t)S), *b = gsl_vector_alloc((size_t)nf);
+      gsl_matrix *cov = gsl_matrix_alloc((size_t)nf, (size_t)nf);
+      gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc((size_t)S, (size_t)nf);
+      double chi2;
+      int bad = !M || !yy || !b || !cov || !w;
+      if (!bad) {
+        for (long r = 0; r < S; r++) {
+          double v = y[r];
+          for (int q = 0; q < P; q++)
+            if (fixed[q]) v -= X[r * P + q] * beta[q];
+          gsl_vector_set(yy, (size_t)r, v);
+          for (int j = 0; j < nf; j++) gsl_matrix_set(M, (size_t)r, (size_t)j, X[r * P + map[j]]);
+        }
+        bad = gsl_multifit_linear(M, yy, b, cov, &chi2, w) != GSL_SUCCESS;
+        for (int j = 0; !bad && j < nf; j++) beta[map[j]] = gsl_vector_get(b, (size_t)j);
+      }
+      gsl_multifit_linear_free(w);
+      gsl_matrix_free(M);
+      gsl_matrix_free(cov);
+      gsl_vector_free(yy);
+      gsl_vector_free(b);
+      if (bad) return -1;
+    }
+    int worst = -1;
+    double wd = 0;
+    for (int q = 0; q < P; q++) {
+      if (fixed[q]) continue;
+      const double d = beta[q] < lo[q] ? lo[q] - beta[q] : beta[q] > hi[q] ? beta[q] - hi[q] : 0;
+      if (d > wd) wd = d, worst = q;
+    }
+    if (worst < 0) break;
+    beta[worst] = beta[worst] < lo[worst] ? lo[worst] : hi[worst];
+    fixed[worst] = 1;
+  }
+  for (int q = 0; q < P; q++) beta[q] = clampd(beta[q], lo[q], hi[q]);
+  return 0;
+}
+
+/* The range of each added effect's factor. */
+static void added_ranges(const added_set *A, const pr_diag_effect *rec, double *lo, double *hi) {
+  for (int i = 0; i < A->n; i++) {
+    lo[i] = DG_REFIT_LO, hi[i] = DG_REFIT_HI;
+    factor_range(rec[i].v[A->amp[i]], rec[i].lo[A->amp[i]], rec[i].hi[A->amp[i]], &lo[i], &hi[i]);
+    if (A->amp2[i] >= 0)
+      factor_range(rec[i].v[A->amp2[i]], rec[i].lo[A->amp2[i]], rec[i].hi[A->amp2[i]], &lo[i],
+                   &hi[i]);
+  }
+}
+
+/* The fit-space sum of squares of the model with only the added effects refitted (no
+ * candidate): what a candidate refitted with them is judged against, since the refits alone
+ * would give that much (*ss = ss0 when there is nothing to refit). */
+static int refit_only(const pr_diag *D, const double *cur, const added_set *A,
+                      const pr_diag_effect *rec, double ss0, double *ss) {
+  *ss = ss0;
+  if (A->n <= 0) return 0;
+  const long S = D->S, N = D->N;
+  const int P = A->n;
+  double lo[PR_DIAG_MAX_ADDED], hi[PR_DIAG_MAX_ADDED], beta[PR_DIAG_MAX_ADDED];
+  added_ranges(A, rec, lo, hi);
+  for (int q = 0; q < P; q++) {
+    if (!(lo[q] <= 1 && 1 <= hi[q])) lo[q] = hi[q] = 1; /* at a bound already: as it is */
+    lo[q] -= 1, hi[q] -= 1, beta[q] = 0;
+  }
+  double *X = malloc(sizeof(double) * (size_t)(S * P)), *y = malloc(sizeof(double) * (size_t)S);
+  double *t = malloc(sizeof(double) * (size_t)N), *a = malloc(sizeof(double) * (size_t)S);
+  int rc = -1;
+  if (!X || !y || !t || !a) goto done;
+  for (int c = 0; c < P; c++) {
+    dg_agg(D, A->contrib[c], a);
+    for (long r = 0; r < S; r++) X[r * P + c] = a[r];
+  }
+  dg_agg(D, cur, a);
+  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - a[r];
+  if (bounded_ls(S, P, X, y, lo, hi, beta)) goto done;
+  for (long i = 0; i < N; i++) {
+    t[i] = cur[i];
+    for (int c = 0; c < P; c++) t[i] += beta[c] * A->contrib[c][i];
+  }
+  *ss = fmin(ss0, ss_of(D, t, a));
+  rc = 0;
+done:
+  free(X);
+  free(y);
+  free(t);
+  free(a);
+  return rc;
+}
+
+/* Candidate k's change (a factor on it) and the added effects' changes (a factor each) fitted
+ * together to the residual in the fit space, within bounds (an active set: the worst variable
+ * outside its range is fixed at its bound and the rest solved again). Keeps the result in k
+ * when it fits better than k alone. */
+static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added_set *A,
+                       const pr_diag_effect *rec) {
+  k->nrefit = 0;
+  if (A->n <= 0 || !k->sim) return 0;
+  const pr_fx_var *var = &k->fx->var[k->var];
+  const long S = D->S, N = D->N;
+  const int P = 1 + A->n;
+  double lo[1 + PR_DIAG_MAX_ADDED], hi[1 + PR_DIAG_MAX_ADDED], beta[1 + PR_DIAG_MAX_ADDED];
+  lo[0] = DG_REFIT_LO, hi[0] = 1 / DG_REFIT_LO;
+  factor_range(k->v[var->amp], k->lo[var->amp], k->hi[var->amp], &lo[0], &hi[0]);
+  if (var->amp2 >= 0) factor_range(k->v[var->amp2], k->lo[var->amp2], k->hi[var->amp2], &lo[0], &hi[0]);
+  added_ranges(A, rec, lo + 1, hi + 1);
+  for (int q = 0; q < P; q++)
+    if (!(lo[q] <= 1 && 1 <= hi[q])) return 0; /* at a bound already: as it is */
+  double *X = malloc(sizeof(double) * (size_t)(S * P)), *y = malloc(sizeof(double) * (size_t)S);
+  double *t = malloc(sizeof(double) * (size_t)N), *a = malloc(sizeof(double) * (size_t)S);
+  int rc = -1;
+  if (!X || !y || !t || !a) goto done;
+  /* columns: the changes; y: the residual of the model before (factors 1 and 0 give it) */
+  for (long i = 0; i < N; i++) t[i] = k->sim[i] - cur[i];
+  dg_agg(D, t, a);
+  for (long r = 0; r < S; r++) X[r * P] = a[r];
+  for (int c = 0; c < A->n; c++) {
+    dg_agg(D, A->contrib[c], a);
+    for (long r = 0; r < S; r++) X[r * P + 1 + c] = a[r];
+  }
+  dg_agg(D, cur, a);
+  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - a[r];
+  /* unknowns: the factor on k's change, and each added effect's factor minus one */
+  for (int q = 0; q < P; q++) {
+    if (q > 0) lo[q] -= 1, hi[q] -= 1;
+    beta[q] = q == 0 ? 1 : 0;
+  }
+  if (bounded_ls(S, P, X, y, lo, hi, beta)) goto done;
+  for (int q = 0; q < P; q++) beta[q] = clampd(beta[q], lo[q], hi[q]);
+  double moved = 0;
+  for (int c = 0; c < A->n; c++) moved = fmax(moved, fabs(beta[1 + c]));
+  if (!(moved > DG_REFIT_MIN)) {
+    rc = 0;
+    goto done;
+  }
+  /* the jointly fitted model */
+  for (long i = 0; i < N; i++) {
+    t[i] = cur[i] + beta[0] * (k->sim[i] - cur[i]);
+    for (int c = 0; c < A->n; c++) t[i] += beta[1 + c] * A->contrib[c][i];
+  }
+  const double ss = ss_of(D, t, k->tmpS);
+  if (ss < k->ss) {
+    double own = 0;
+    for (long i = 0; i < N; i++) own += beta[0] * (k->sim[i] - cur[i]);
+    k->own_sum = own;
+    memcpy(k->sim, t, sizeof(double) * (size_t)N);
+    k->ss = ss;
+    k->v[var->amp] *= beta[0];
+    if (var->amp2 >= 0) k->v[var->amp2] *= beta[0];
+    k->nrefit = A->n;
+    for (int c = 0; c < A->n; c++) k->refit[c] = 1 + beta[1 + c];
+  }
+  rc = 0;
+done:
+  free(X);
+  free(y);
+  free(t);
+  free(a);
+  return rc;
+}
+
+/* Effect instance i of the added ones with its amplitudes times f. */
+static void scale_inst(dg_inst *in, const added_set *A, int i, double f) {
+  in->v[A->amp[i]] *= f;
+  if (A->amp2[i] >= 0) in->v[A->amp2[i]] *= f;
+}
+
 /* ---- calibrating the round's candidates side by side ----------------------------------------- */
 
 /* Each candidate's calibration is independent of the others' (all add to the same model
@@ -768,6 +985,9 @@ typedef struct calpool {
   int n, next;
   const double *cur, *plain0;
   double ss0;
+  double ss_ro;                 /* the added effects refitted alone (refit_only) */
+  const added_set *A;           /* the effects added so far, refitted with each candidate */
+  const pr_diag_effect *rec;    /* their records (parameters, bounds) */
 } calpool;
 
 static void *cal_worker(void *arg) {
@@ -780,17 +1000,26 @@ static void *cal_worker(void *arg) {
     cand *k = &p->cands[p->sel[i]];
     k->tmpS = malloc(sizeof(double) * (size_t)p->D->S);
     if (!k->tmpS) k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
-    else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err)))
-      judge(p->D, k, p->cur, p->ss0);
+    else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err))) {
+      if (joint_refit(p->D, k, p->cur, p->A, p->rec))
+        k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
+      else
+        judge(p->D, k, p->cur, k->nrefit ? p->ss_ro : p->ss0);
+    }
     free(k->tmpS);
     k->tmpS = NULL;
   }
 }
 
 static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const double *cur,
-                         const double *plain0, double ss0, bd_err *e) {
+                         const double *plain0, double ss0, const added_set *A,
+                         const pr_diag_effect *rec, bd_err *e) {
   if (n <= 0) return 0;
-  calpool p = {PTHREAD_MUTEX_INITIALIZER, D, cands, sel, n, 0, cur, plain0, ss0};
+  calpool p = {PTHREAD_MUTEX_INITIALIZER, D, cands, sel, n, 0, cur, plain0, ss0, ss0, A, rec};
+  if (refit_only(D, cur, A, rec, ss0, &p.ss_ro)) return bd_err_set(e, NULL, 0, "out of memory");
+  if (D->o.verbose && A->n > 0 && p.ss_ro < ss0)
+    fprintf(stderr, "diagnose: the added effects refitted alone explain %.1f %% of the residual; "
+            "a candidate refitted with them is judged against that\n", 100 * (ss0 - p.ss_ro) / ss0);
   const int nt = D->jobs < n ? D->jobs : n;
   for (int i = 0; i < n; i++) {
     cand *k = &cands[sel[i]];
@@ -874,6 +1103,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
                                       (D->meas[i] - cur[i] - D->meas[i - 1] + cur[i - 1]);
     r->noise_gps = N > 1 ? sqrt(d / (2.0 * (double)(N - 1))) : 0;
   }
+  added_set A = {0};           /* the effects added, for the refits */
   int banned[64] = {0};        /* effects that fitted worse once re-simulated */
   char kept_why[64][160];      /* and why */
   assert(pr_neffects <= 64);
@@ -1009,7 +1239,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       }
       sel[ncal++] = order[a];
     }
-    if (calibrate_all(D, cands, sel, ncal, cur, plain0, ss0, e)) goto done;
+    if (calibrate_all(D, cands, sel, ncal, cur, plain0, ss0, &A, r->added, e)) goto done;
     for (int a = 0; a < ncal; a++) {
       const cand *k = &cands[sel[a]];
       if (D->o.verbose)
@@ -1052,10 +1282,15 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
         int rc2 = 0;
         for (int a = 0; a < nacc && !rc2; a++) {
           const cand *k = &cands[acc[a]];
-          dg_inst *in = &D->added[D->nadded];
+          dg_inst set[PR_DIAG_MAX_ADDED + 1]; /* the added ones, refitted with it, and it */
+          for (int i = 0; i < D->nadded; i++) {
+            set[i] = D->added[i];
+            if (i < k->nrefit) scale_inst(&set[i], &A, i, k->refit[i]);
+          }
+          dg_inst *in = &set[D->nadded];
           *in = (dg_inst){k->fx, "", {0}, k->fx->var[k->var].text_param, 1};
           memcpy(in->v, k->v, sizeof in->v);
-          if (!(texts[a] = dg_text(D, D->added, D->nadded + 1, &lens[a], e))) rc2 = -1;
+          if (!(texts[a] = dg_text(D, set, D->nadded + 1, &lens[a], e))) rc2 = -1;
           else if (!(outs[a] = malloc(sizeof(double) * (size_t)N)))
             rc2 = bd_err_set(e, NULL, 0, "out of memory");
         }
@@ -1119,8 +1354,21 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       }
     }
     if (best < 0) break;
-    /* add it */
+    /* add it, with the added ones' amplitudes as refitted with it */
     cand *k = &cands[best];
+    dg_inst prev_added[PR_DIAG_MAX_ADDED];
+    pr_diag_effect prev_rec[PR_DIAG_MAX_ADDED];
+    memcpy(prev_added, D->added, sizeof prev_added);
+    memcpy(prev_rec, r->added, sizeof prev_rec);
+    for (int i = 0; i < k->nrefit; i++) {
+      if (k->refit[i] == 1) continue;
+      if (D->o.verbose)
+        fprintf(stderr, "diagnose:   %s's amplitude refitted with %s: x %.3f\n",
+                D->added[i].fx->name, k->fx->name, k->refit[i]);
+      scale_inst(&D->added[i], &A, i, k->refit[i]);
+      r->added[i].v[A.amp[i]] *= k->refit[i];
+      if (A.amp2[i] >= 0) r->added[i].v[A.amp2[i]] *= k->refit[i];
+    }
     dg_inst *in = &D->added[D->nadded];
     *in = (dg_inst){k->fx, "", {0}, k->fx->var[k->var].text_param, 1};
     memcpy(in->v, k->v, sizeof in->v);
@@ -1172,6 +1420,8 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
                 ss_of(D, cur, D->tmpS), ss0_1, ss1_of(D, cur));
       D->nadded--;
       r->nadded--;
+      memcpy(D->added, prev_added, sizeof prev_added); /* the refits undone */
+      memcpy(r->added, prev_rec, sizeof prev_rec);
       memcpy(cur, res, sizeof(double) * (size_t)N);
       const int rs = dg_state_restore(D, saved, e);
       free(saved);
@@ -1192,8 +1442,35 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       m0 += D->meas[i];
       s1 += cur[i];
     }
+    /* its change: the re-simulated one less what the refits changed of the others' */
+    double *c = malloc(sizeof(double) * (size_t)N);
+    if (!c) {
+      bd_err_set(e, NULL, 0, "out of memory");
+      goto done;
+    }
+    double own = s1 - fuel_prev;
+    for (long i = 0; i < N; i++) c[i] = cur[i] - res[i];
+    for (int j = 0; j < k->nrefit; j++) {
+      const double f = k->refit[j];
+      double sj = 0;
+      for (long i = 0; i < N; i++) {
+        c[i] -= (f - 1) * A.contrib[j][i];
+        sj += A.contrib[j][i];
+        A.contrib[j][i] *= f;
+      }
+      own -= (f - 1) * sj;
+      r->added[j].d_fuel_pct *= f;
+      if (f != 1)
+        snprintf(D->added[j].note, sizeof D->added[j].note, "fuel %+.2f %% (its amplitude "
+                 "refitted x %.3f with %s; first calibrated from the probe '%s')",
+                 r->added[j].d_fuel_pct, f, k->fx->name, r->added[j].variant);
+    }
+    A.contrib[A.n] = c;
+    A.amp[A.n] = k->fx->var[k->var].amp;
+    A.amp2[A.n] = k->fx->var[k->var].amp2;
+    A.n++;
     out->explained_pct = 100 * (ss0_1 - ss1_of(D, cur)) / ss_before;
-    out->d_fuel_pct = m0 > 0 ? 100 * (s1 - fuel_prev) / m0 : 0;
+    out->d_fuel_pct = m0 > 0 ? 100 * own / m0 : 0;
     fuel_prev = s1;
     snprintf(in->note, sizeof in->note, "explained %.1f %% of the residual's sum of squares, "
              "fuel %+.2f %% (calibrated from the probe '%s')", out->explained_pct, out->d_fuel_pct,
@@ -1227,6 +1504,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
   rc = 0;
 done:
   for (int x = 0; cands && x < pr_neffects; x++) free(cands[x].sim);
+  for (int i = 0; i < A.n; i++) free(A.contrib[i]);
   free(cands);
   free(cur);
   free(res);
