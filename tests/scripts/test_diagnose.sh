@@ -84,6 +84,27 @@ f0, f1 = (json.load(open(p))["tests"]["hwfet"]["total"]["fuel_g"] for p in sys.a
 assert 1.01 < f1 / f0 < 1.06, (f0, f1)
 PY
 
+# ---- two effects at once: a cold start takes part of an accessory load's share when it is
+# added first; refitted with the accessory load in the next round, it gives it back (without
+# the refit only cold_start was added) ----
+"$ALPHASIM" synth "$car" --data "$data" --cycle udds --effect cold_start --param tau=114 \
+  --param gain=0.3 --effect accessory_load --param P=300 --noise 0.02 --lag 1.5 --seed 5 \
+  -q -o "$tmp/pair.csv" 2>"$tmp/err" || fail "synth pair: $(cat "$tmp/err")"
+"$ALPHASIM" diagnose "$car" "$tmp/pair.csv" --data "$data" --json \
+  --effects cold_start,accessory_load,road_grade,tc_slip,spin_loss \
+  >"$tmp/pair.json" 2>"$tmp/err" || fail "diagnose pair: $(cat "$tmp/err")"
+python3 - "$tmp/pair.json" <<'PY' && ok "both effects of a pair found, the first refitted" || fail "pair: $(head -c 600 "$tmp/pair.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+a = {x["effect"]: x for x in d["added"]}
+assert list(a) == ["cold_start", "accessory_load"], list(a)
+assert 100 < a["accessory_load"]["params"]["P"] < 450, a["accessory_load"]
+assert abs(d["after"]["fuel_error_pct"]) < 0.25 * abs(d["before"]["fuel_error_pct"]), d["after"]
+# each effect's fuel change is its own, and together they make the model's
+tot = sum(x["fuel_change_pct"] for x in d["added"])
+assert abs(tot - (d["after"]["fuel_error_pct"] - d["before"]["fuel_error_pct"])) < 0.05, tot
+PY
+
 # ---- noise alone (a HWFET, with engine speed and gear): nothing added; the optional channels
 # are compared ----
 "$ALPHASIM" synth "$car" --data "$data" --cycle hwfet --noise 0.03 --noise-rel 0.02 --lag 0.8 \
