@@ -3,7 +3,6 @@
  * against the noise, consistency over the test, and adding the winner. */
 #include <assert.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -853,6 +852,36 @@ static void added_ranges(const added_set *A, const pr_diag_effect *rec, double *
   }
 }
 
+/* The model cur plus beta times each change, fitted in the fit space within lo..hi (beta holds
+ * the start: 1 on a candidate's change, 0 on the added effects'): the changes are kch (a
+ * candidate's, N; or NULL) then the added effects'. The fitted model into t (N). */
+static int refit_fit(const pr_diag *D, const double *cur, const double *kch, const added_set *A,
+                     const double *lo, const double *hi, double *beta, double *t) {
+  const long S = D->S, N = D->N;
+  const int k0 = kch != NULL, P = k0 + A->n;
+  double *X = malloc(sizeof(double) * (size_t)(S * P)), *y = malloc(sizeof(double) * (size_t)S);
+  double *a = malloc(sizeof(double) * (size_t)S);
+  int rc = -1;
+  if (!X || !y || !a) goto done;
+  for (int c = 0; c < P; c++) {
+    dg_agg(D, c < k0 ? kch : A->contrib[c - k0], a);
+    for (long r = 0; r < S; r++) X[r * P + c] = a[r];
+  }
+  dg_agg(D, cur, a); /* y: the residual of the model before (the start gives it) */
+  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - a[r];
+  if (bounded_ls(S, P, X, y, lo, hi, beta)) goto done;
+  for (long i = 0; i < N; i++) {
+    t[i] = cur[i] + (k0 ? beta[0] * kch[i] : 0);
+    for (int c = 0; c < A->n; c++) t[i] += beta[k0 + c] * A->contrib[c][i];
+  }
+  rc = 0;
+done:
+  free(X);
+  free(y);
+  free(a);
+  return rc;
+}
+
 /* The fit-space sum of squares of the model with only the added effects refitted (no
  * candidate): what a candidate refitted with them is judged against, since the refits alone
  * would give that much (*ss = ss0 when there is nothing to refit). */
@@ -860,49 +889,29 @@ static int refit_only(const pr_diag *D, const double *cur, const added_set *A,
                       const pr_diag_effect *rec, double ss0, double *ss) {
   *ss = ss0;
   if (A->n <= 0) return 0;
-  const long S = D->S, N = D->N;
-  const int P = A->n;
   double lo[PR_DIAG_MAX_ADDED], hi[PR_DIAG_MAX_ADDED], beta[PR_DIAG_MAX_ADDED];
   added_ranges(A, rec, lo, hi);
-  for (int q = 0; q < P; q++) {
+  for (int q = 0; q < A->n; q++) {
     if (!(lo[q] <= 1 && 1 <= hi[q])) lo[q] = hi[q] = 1; /* at a bound already: as it is */
     lo[q] -= 1, hi[q] -= 1, beta[q] = 0;
   }
-  double *X = malloc(sizeof(double) * (size_t)(S * P)), *y = malloc(sizeof(double) * (size_t)S);
-  double *t = malloc(sizeof(double) * (size_t)N), *a = malloc(sizeof(double) * (size_t)S);
-  int rc = -1;
-  if (!X || !y || !t || !a) goto done;
-  for (int c = 0; c < P; c++) {
-    dg_agg(D, A->contrib[c], a);
-    for (long r = 0; r < S; r++) X[r * P + c] = a[r];
-  }
-  dg_agg(D, cur, a);
-  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - a[r];
-  if (bounded_ls(S, P, X, y, lo, hi, beta)) goto done;
-  for (long i = 0; i < N; i++) {
-    t[i] = cur[i];
-    for (int c = 0; c < P; c++) t[i] += beta[c] * A->contrib[c][i];
-  }
-  *ss = fmin(ss0, ss_of(D, t, a));
-  rc = 0;
-done:
-  free(X);
-  free(y);
+  double *t = malloc(sizeof(double) * (size_t)D->N), *tmp = malloc(sizeof(double) * (size_t)D->S);
+  const int rc = !t || !tmp || refit_fit(D, cur, NULL, A, lo, hi, beta, t) ? -1 : 0;
+  if (!rc) *ss = fmin(ss0, ss_of(D, t, tmp));
   free(t);
-  free(a);
+  free(tmp);
   return rc;
 }
 
 /* Candidate k's change (a factor on it) and the added effects' changes (a factor each) fitted
- * together to the residual in the fit space, within bounds (an active set: the worst variable
- * outside its range is fixed at its bound and the rest solved again). Keeps the result in k
- * when it fits better than k alone. */
+ * together to the residual in the fit space, within bounds. Keeps the result in k when it fits
+ * better than k alone and moves an added effect by more than DG_REFIT_MIN. */
 static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added_set *A,
                        const pr_diag_effect *rec) {
   k->nrefit = 0;
   if (A->n <= 0 || !k->sim) return 0;
   const pr_fx_var *var = &k->fx->var[k->var];
-  const long S = D->S, N = D->N;
+  const long N = D->N;
   const int P = 1 + A->n;
   double lo[1 + PR_DIAG_MAX_ADDED], hi[1 + PR_DIAG_MAX_ADDED], beta[1 + PR_DIAG_MAX_ADDED];
   lo[0] = DG_REFIT_LO, hi[0] = 1 / DG_REFIT_LO;
@@ -911,42 +920,24 @@ static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added
   added_ranges(A, rec, lo + 1, hi + 1);
   for (int q = 0; q < P; q++)
     if (!(lo[q] <= 1 && 1 <= hi[q])) return 0; /* at a bound already: as it is */
-  double *X = malloc(sizeof(double) * (size_t)(S * P)), *y = malloc(sizeof(double) * (size_t)S);
-  double *t = malloc(sizeof(double) * (size_t)N), *a = malloc(sizeof(double) * (size_t)S);
-  int rc = -1;
-  if (!X || !y || !t || !a) goto done;
-  /* columns: the changes; y: the residual of the model before (factors 1 and 0 give it) */
-  for (long i = 0; i < N; i++) t[i] = k->sim[i] - cur[i];
-  dg_agg(D, t, a);
-  for (long r = 0; r < S; r++) X[r * P] = a[r];
-  for (int c = 0; c < A->n; c++) {
-    dg_agg(D, A->contrib[c], a);
-    for (long r = 0; r < S; r++) X[r * P + 1 + c] = a[r];
-  }
-  dg_agg(D, cur, a);
-  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - a[r];
   /* unknowns: the factor on k's change, and each added effect's factor minus one */
   for (int q = 0; q < P; q++) {
     if (q > 0) lo[q] -= 1, hi[q] -= 1;
     beta[q] = q == 0 ? 1 : 0;
   }
-  if (bounded_ls(S, P, X, y, lo, hi, beta)) goto done;
-  for (int q = 0; q < P; q++) beta[q] = clampd(beta[q], lo[q], hi[q]);
+  double *kch = malloc(sizeof(double) * (size_t)N), *t = malloc(sizeof(double) * (size_t)N);
+  int rc = -1;
+  if (!kch || !t) goto done;
+  for (long i = 0; i < N; i++) kch[i] = k->sim[i] - cur[i];
+  if (refit_fit(D, cur, kch, A, lo, hi, beta, t)) goto done;
+  rc = 0;
   double moved = 0;
   for (int c = 0; c < A->n; c++) moved = fmax(moved, fabs(beta[1 + c]));
-  if (!(moved > DG_REFIT_MIN)) {
-    rc = 0;
-    goto done;
-  }
-  /* the jointly fitted model */
-  for (long i = 0; i < N; i++) {
-    t[i] = cur[i] + beta[0] * (k->sim[i] - cur[i]);
-    for (int c = 0; c < A->n; c++) t[i] += beta[1 + c] * A->contrib[c][i];
-  }
+  if (!(moved > DG_REFIT_MIN)) goto done;
   const double ss = ss_of(D, t, k->tmpS);
   if (ss < k->ss) {
     double own = 0;
-    for (long i = 0; i < N; i++) own += beta[0] * (k->sim[i] - cur[i]);
+    for (long i = 0; i < N; i++) own += beta[0] * kch[i];
     k->own_sum = own;
     memcpy(k->sim, t, sizeof(double) * (size_t)N);
     k->ss = ss;
@@ -955,12 +946,9 @@ static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added
     k->nrefit = A->n;
     for (int c = 0; c < A->n; c++) k->refit[c] = 1 + beta[1 + c];
   }
-  rc = 0;
 done:
-  free(X);
-  free(y);
+  free(kch);
   free(t);
-  free(a);
   return rc;
 }
 
@@ -978,11 +966,9 @@ static void scale_inst(dg_inst *in, const added_set *A, int i, double f) {
  * CPUs left to it; every result is the same as one after the other (nothing is shared but the
  * read-only tests and the simulation count). */
 typedef struct calpool {
-  pthread_mutex_t mu;
   pr_diag *D;
   cand *cands;
   const int *sel;
-  int n, next;
   const double *cur, *plain0;
   double ss0;
   double ss_ro;                 /* the added effects refitted alone (refit_only) */
@@ -990,32 +976,27 @@ typedef struct calpool {
   const pr_diag_effect *rec;    /* their records (parameters, bounds) */
 } calpool;
 
-static void *cal_worker(void *arg) {
+/* Calibrate and judge the round's candidate i (dg_par_for). */
+static void cal_one(void *arg, int i) {
   calpool *p = arg;
-  for (;;) {
-    pthread_mutex_lock(&p->mu);
-    const int i = p->next < p->n ? p->next++ : -1;
-    pthread_mutex_unlock(&p->mu);
-    if (i < 0) return NULL;
-    cand *k = &p->cands[p->sel[i]];
-    k->tmpS = malloc(sizeof(double) * (size_t)p->D->S);
-    if (!k->tmpS) k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
-    else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err))) {
-      if (joint_refit(p->D, k, p->cur, p->A, p->rec))
-        k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
-      else
-        judge(p->D, k, p->cur, k->nrefit ? p->ss_ro : p->ss0);
-    }
-    free(k->tmpS);
-    k->tmpS = NULL;
+  cand *k = &p->cands[p->sel[i]];
+  k->tmpS = malloc(sizeof(double) * (size_t)p->D->S);
+  if (!k->tmpS) k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
+  else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err))) {
+    if (joint_refit(p->D, k, p->cur, p->A, p->rec))
+      k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
+    else
+      judge(p->D, k, p->cur, k->nrefit ? p->ss_ro : p->ss0);
   }
+  free(k->tmpS);
+  k->tmpS = NULL;
 }
 
 static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const double *cur,
                          const double *plain0, double ss0, const added_set *A,
                          const pr_diag_effect *rec, bd_err *e) {
   if (n <= 0) return 0;
-  calpool p = {PTHREAD_MUTEX_INITIALIZER, D, cands, sel, n, 0, cur, plain0, ss0, ss0, A, rec};
+  calpool p = {D, cands, sel, cur, plain0, ss0, ss0, A, rec};
   if (refit_only(D, cur, A, rec, ss0, &p.ss_ro)) return bd_err_set(e, NULL, 0, "out of memory");
   if (D->o.verbose && A->n > 0 && p.ss_ro < ss0)
     fprintf(stderr, "diagnose: the added effects refitted alone explain %.1f %% of the residual; "
@@ -1029,12 +1010,7 @@ static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const d
     k->err = (bd_err){0};
   }
   gsl_error_handler_t *old = gsl_set_error_handler_off(); /* once, for every thread */
-  pthread_t th[16];
-  int started = 0;
-  for (int i = 1; i < nt && i < 16; i++)
-    if (pthread_create(&th[started], NULL, cal_worker, &p) == 0) started++;
-  cal_worker(&p); /* this thread calibrates too */
-  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  dg_par_for(n, nt, cal_one, &p);
   gsl_set_error_handler(old);
   for (int i = 0; i < n; i++)
     if (cands[sel[i]].rc) {

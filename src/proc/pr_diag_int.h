@@ -129,6 +129,8 @@ int dg_insert(const pr_diag *D, pr_edit *ed, const dg_inst *in, bd_err *e);
 char *dg_text(const pr_diag *D, const dg_inst *in, int n, size_t *len, bd_err *e);
 /* Run jobs (in parallel, D->jobs at a time). -1 with e set from the first failed job. */
 int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e);
+/* fn(ctx, i) for i in 0..n-1 on up to threads threads (this one among them), each i once. */
+void dg_par_for(int n, int threads, void (*fn)(void *ctx, int i), void *ctx);
 /* The same on at most threads threads (D->jobs when threads <= 0). */
 int dg_run_n(pr_diag *D, dg_job *jobs, int n, int threads, bd_err *e);
 void dg_job_free(dg_job *j);

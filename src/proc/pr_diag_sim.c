@@ -492,7 +492,8 @@ static void job_exec(dg_job *j) {
 
 typedef struct pool {
   pthread_mutex_t mu;
-  dg_job *jobs;
+  void (*fn)(void *ctx, int i);
+  void *ctx;
   int n, next;
 } pool;
 
@@ -503,9 +504,22 @@ static void *worker(void *arg) {
     const int i = p->next < p->n ? p->next++ : -1;
     pthread_mutex_unlock(&p->mu);
     if (i < 0) return NULL;
-    job_exec(&p->jobs[i]);
+    p->fn(p->ctx, i);
   }
 }
+
+void dg_par_for(int n, int threads, void (*fn)(void *ctx, int i), void *ctx) {
+  pool p = {PTHREAD_MUTEX_INITIALIZER, fn, ctx, n, 0};
+  const int nt = threads < n ? threads : n;
+  pthread_t th[16];
+  int started = 0;
+  for (int i = 1; i < nt && i < 16; i++)
+    if (pthread_create(&th[started], NULL, worker, &p) == 0) started++;
+  worker(&p); /* this thread works too */
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+}
+
+static void job_at(void *ctx, int i) { job_exec(&((dg_job *)ctx)[i]); }
 
 static double wall_s(void) {
   struct timespec ts;
@@ -517,15 +531,8 @@ int dg_run(pr_diag *D, dg_job *jobs, int n, bd_err *e) { return dg_run_n(D, jobs
 
 int dg_run_n(pr_diag *D, dg_job *jobs, int n, int threads, bd_err *e) {
   const double t0 = wall_s();
-  pool p = {PTHREAD_MUTEX_INITIALIZER, jobs, n, 0};
   if (threads <= 0 || threads > D->jobs) threads = D->jobs;
-  const int nt = threads < n ? threads : n;
-  pthread_t th[16];
-  int started = 0;
-  for (int i = 1; i < nt && i < 16; i++)
-    if (pthread_create(&th[started], NULL, worker, &p) == 0) started++;
-  worker(&p); /* this thread works too */
-  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  dg_par_for(n, threads, job_at, jobs);
   D->sims += n;
   if (D->o.verbose > 1)
     fprintf(stderr, "diagnose: %d simulation%s in %.2f s\n", n, n == 1 ? "" : "s", wall_s() - t0);
@@ -931,8 +938,8 @@ typedef struct lrn {
   int active;              /* its jobs are to be run (again) */
 } lrn;
 
-/* dg_ilc_update on model l's traces: they stand in for the files' own while it runs. */
-static int lrn_update(pr_diag *D, lrn *l, int update, int *last_best, bd_err *e) {
+/* Exchange model l's traces with the files' own. */
+static void lrn_swap(pr_diag *D, lrn *l) {
   for (int j = 0; j < l->n; j++) {
     dg_file *f = &D->f[l->jobs[j].file];
     const int r = l->jobs[j].run;
@@ -940,14 +947,13 @@ static int lrn_update(pr_diag *D, lrn *l, int update, int *last_best, bd_err *e)
     f->u[r] = l->u[j], f->ubest[r] = l->ub[j], f->urms[r] = l->rms[j];
     l->u[j] = tu, l->ub[j] = tb, l->rms[j] = tr;
   }
+}
+
+/* dg_ilc_update on model l's traces: they stand in for the files' own while it runs. */
+static int lrn_update(pr_diag *D, lrn *l, int update, int *last_best, bd_err *e) {
+  lrn_swap(D, l);
   const int rc = dg_ilc_update(D, l->jobs, l->n, update, last_best, e);
-  for (int j = 0; j < l->n; j++) { /* and back */
-    dg_file *f = &D->f[l->jobs[j].file];
-    const int r = l->jobs[j].run;
-    double *tu = f->u[r], *tb = f->ubest[r], tr = f->urms[r];
-    f->u[r] = l->u[j], f->ubest[r] = l->ub[j], f->urms[r] = l->rms[j];
-    l->u[j] = tu, l->ub[j] = tb, l->rms[j] = tr;
-  }
+  lrn_swap(D, l); /* and back */
   return rc;
 }
 
