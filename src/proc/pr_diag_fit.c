@@ -3,6 +3,7 @@
  * against the noise, consistency over the test, and adding the winner. */
 #include <assert.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -203,6 +204,10 @@ typedef struct cand {
   double refit[PR_DIAG_MAX_ADDED]; /* factors on the added effects' amplitudes fitted with it */
   int nrefit;
   double own_sum;               /* refitted: its own change of the fuel (sum on the vector) */
+  int rs;                       /* 1: the added fuel effect shapes.i refitted at another shape */
+  int rs_var;                   /* ... the probe variant whose structure it took */
+  double rs_v[PR_FX_MAXP];      /* ... its parameters then */
+  double *rs_ch;                /* ... its change of the fuel then (N) */
   int ok;
   unsigned at_bound;
   char why[160];
@@ -532,12 +537,27 @@ static double ls2(long S, const double *r, const double *s1, const double *s2, d
   return rr - 2 * (x * b1 + y * b2) + x * x * a11 + 2 * x * y * a12 + y * y * a22;
 }
 
-static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
-  const pr_fx_var *var = &k->fx->var[k->var];
+/* Two text parameters alike (both none, or the same text). */
+static int same_text(const char *a, const char *b) {
+  return a == b || (a && b && !strcmp(a, b));
+}
+
+/* Two probes share a structure when their terms are the same (amplitude and shape parameters,
+ * text parameter): cold start's three time-basis probes differ only in their start. */
+static int same_structure(const pr_fx_var *a, const pr_fx_var *b) {
+  return a->amp == b->amp && a->shape == b->shape && a->amp2 == b->amp2 &&
+         a->shape2 == b->shape2 && same_text(a->text_param, b->text_param);
+}
+
+/* The grid search of calibrate_fuel on the structure of k's probe q from bv (updated when a
+ * better point is found, with *best); rS: the residual in the fit space; sig, sS: scratch. */
+static int fuel_grid(pr_diag *D, cand *k, int q, const double *rS, double *bv, double *best,
+                     double *sig, double *sS, bd_err *e) {
+  const pr_fx_var *var = &k->fx->var[q];
   const int two = var->amp2 >= 0, sh[2] = {var->shape, var->shape2},
             am[2] = {var->amp, var->amp2};
   const int ng = two ? DG_FGRID2 : DG_FGRID;
-  const long N = D->N, S = D->S;
+  const long S = D->S;
   double lo[2] = {0}, hi[2] = {0}, g[2][DG_FGRID];
   for (int t = 0; t <= two; t++) {
     if (sh[t] < 0) continue;
@@ -551,18 +571,6 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
     blo[t] = k->lo[am[t]] / aref[t];
     bhi[t] = k->hi[am[t]] / aref[t];
   }
-  double *res = malloc(sizeof(double) * (size_t)N), *rS = malloc(sizeof(double) * (size_t)S);
-  double *sig = malloc(sizeof(double) * (size_t)N);
-  double *sS = malloc(sizeof(double) * (size_t)S * 2 * DG_FGRID);
-  int rc = -1;
-  if (!res || !rS || !sig || !sS) {
-    bd_err_set(e, NULL, 0, "out of memory");
-    goto done;
-  }
-  for (long i = 0; i < N; i++) res[i] = D->meas[i] - cur[i];
-  dg_agg(D, res, rS);
-  double best = INFINITY, bv[PR_FX_MAXP];
-  memcpy(bv, k->v0, sizeof bv);
   for (int t = 0; t <= two; t++)
     if (sh[t] >= 0) grid(lo[t], hi[t], ng, g[t]);
   for (int round = 0; round < DG_FROUNDS; round++) {
@@ -572,12 +580,12 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
     int n = 0, np[2] = {0, 0};
     for (int t = 0; t <= two; t++) {
       const int m = sh[t] >= 0 ? ng : 1;
-      for (int q = 0; q < m; q++) {
+      for (int j = 0; j < m; j++) {
         in[n] = (dg_inst){k->fx, "", {0}, var->text_param, 0};
         memcpy(in[n].v, bv, sizeof in[n].v);
         in[n].v[am[t]] = aref[t];
         if (two) in[n].v[am[1 - t]] = 0;
-        if (sh[t] >= 0) in[n].v[sh[t]] = g[t][q];
+        if (sh[t] >= 0) in[n].v[sh[t]] = g[t][j];
         n++;
         np[t]++;
       }
@@ -587,11 +595,11 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
     k->nsims += v.njobs;
     if (rc1) {
       ev_free(&v);
-      goto done;
+      return -1;
     }
-    for (int q = 0; q < n; q++) {
-      ev_gather(D, &v, q, sig);
-      dg_agg(D, sig, sS + (long)q * S);
+    for (int j = 0; j < n; j++) {
+      ev_gather(D, &v, j, sig);
+      dg_agg(D, sig, sS + (long)j * S);
     }
     ev_free(&v);
     int bi = -1, bj = -1;
@@ -601,8 +609,8 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
         double a, b;
         const double ss = ls2(S, rS, sS + (long)i * S, two ? sS + (long)(np[0] + j) * S : NULL,
                               blo[0], bhi[0], two ? blo[1] : 0, two ? bhi[1] : 0, &a, &b);
-        if (ss < best) {
-          best = ss;
+        if (ss < *best) {
+          *best = ss;
           bi = i;
           bj = j;
           ba = a;
@@ -625,6 +633,43 @@ static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
       grid(a, b, ng, g[t]);
     }
   }
+  return 0;
+}
+
+/* Every structure of the effect's probes is searched (the linear ranking picked k's probe; a
+ * cold start decaying with engine work can rank first where one decaying with time fits
+ * better once calibrated), from k's start on its own structure and from each other probe's
+ * values on theirs; the best structure's probe becomes k's. */
+static int calibrate_fuel(pr_diag *D, cand *k, const double *cur, bd_err *e) {
+  const long N = D->N, S = D->S;
+  double *res = malloc(sizeof(double) * (size_t)N), *rS = malloc(sizeof(double) * (size_t)S);
+  double *sig = malloc(sizeof(double) * (size_t)N);
+  double *sS = malloc(sizeof(double) * (size_t)S * 2 * DG_FGRID);
+  int rc = -1;
+  if (!res || !rS || !sig || !sS) {
+    bd_err_set(e, NULL, 0, "out of memory");
+    goto done;
+  }
+  for (long i = 0; i < N; i++) res[i] = D->meas[i] - cur[i];
+  dg_agg(D, res, rS);
+  double best = INFINITY, bv[PR_FX_MAXP];
+  memcpy(bv, k->v0, sizeof bv);
+  if (fuel_grid(D, k, k->var, rS, bv, &best, sig, sS, e)) goto done;
+  for (int q = 0; q < k->fx->nvar; q++) {
+    const pr_fx_var *vq = &k->fx->var[q];
+    int seen = 0;
+    for (int p = 0; p < q; p++) seen |= same_structure(vq, &k->fx->var[p]);
+    if (same_structure(vq, &k->fx->var[k->var]) || seen) continue;
+    double b2 = best, v2[PR_FX_MAXP];
+    memcpy(v2, vq->v, sizeof v2);
+    if (fuel_grid(D, k, q, rS, v2, &b2, sig, sS, e)) goto done;
+    if (b2 < best) {
+      best = b2;
+      memcpy(bv, v2, sizeof bv);
+      k->var = q;
+    }
+  }
+  const pr_fx_var *var = &k->fx->var[k->var];
   /* the model with it: one run with the effect wired (exact, also where the fit is not) */
   memcpy(k->v, bv, sizeof k->v);
   {
@@ -789,16 +834,19 @@ static void factor_range(double v, double lo, double hi, double *flo, double *fh
   }
 }
 
+/* Unknowns of a refit at most: a candidate's factor, the added effects' and a second term. */
+#define DG_LS_MAXP (2 + PR_DIAG_MAX_ADDED)
+
 /* Bounded linear least squares: beta (P) minimising |y - X beta| (X: S x P, row-major) with
  * lo <= beta <= hi, by an active set (the worst variable outside its range fixed at its bound,
  * the rest solved again); beta holds the values of fixed variables on entry. 0, or -1 when
  * GSL fails or runs out of memory. */
 static int bounded_ls(long S, int P, const double *X, const double *y, const double *lo,
                       const double *hi, double *beta) {
-  int fixed[1 + PR_DIAG_MAX_ADDED] = {0};
-  assert(P <= 1 + PR_DIAG_MAX_ADDED);
+  int fixed[DG_LS_MAXP] = {0};
+  assert(P <= DG_LS_MAXP);
   for (int pass = 0; pass <= P; pass++) {
-    int nf = 0, map[1 + PR_DIAG_MAX_ADDED];
+    int nf = 0, map[DG_LS_MAXP];
     for (int q = 0; q < P; q++)
       if (!fixed[q]) map[nf++] = q;
     if (nf > 0) {
@@ -882,11 +930,262 @@ done:
   return rc;
 }
 
+/* ---- other shapes of an added fuel effect, refitted with a candidate --------------------------- */
+
+/* A fuel effect found first can take a shape that absorbs some of an effect found later (a
+ * cold start decaying with engine work over the whole test takes part of a constant accessory
+ * load's share), and an amplitude refit cannot undo a shape. So the first added fuel effect's
+ * shapes are columns of the refits too: each term of each of its probes' structures (cold
+ * start: decay with time, decay with engine work, time plus catalyst heating) on a grid of its
+ * shape parameter over the bounds, watched on the current model (one evaluation per round)
+ * and corrected to the fuel without the effect. A candidate is refitted with the added effect
+ * at every structure and grid point (bounded linear least squares, as the amplitude refits);
+ * the best replaces the amplitude refit when it fits better, and the added effects reshaped
+ * alone are what candidates are judged against (refit_only). */
+#define DG_SHAPE_COLS PR_MAX_WATCH
+#define DG_RESHAPE_K 10.0
+#define DG_SHAPE_GRID 10
+
+typedef struct shape_term {
+  const char *text_param;      /* the probes' text parameter (NULL: none) */
+  int amp, shape;              /* its amplitude and shape parameters */
+  int c0, n;                   /* its columns */
+} shape_term;
+
+typedef struct shapes {
+  int i;                       /* the added effect (index in D->added), -1: none */
+  int nterm;
+  shape_term term[2 * PR_FX_MAXVAR];
+  int nst;                     /* structures: one or two terms, as a probe variant has */
+  struct {
+    int var, nt, t[2];         /* the variant, its terms */
+  } st[PR_FX_MAXVAR];
+  int ncol;
+  double *col[DG_SHAPE_COLS];  /* each column: the fuel change at amplitude aref (N) */
+  double *colS;                /* the same in the fit space (ncol x S) */
+  double val[DG_SHAPE_COLS];   /* its shape parameter's value, SI */
+  double aref[DG_SHAPE_COLS];  /* the amplitude it was watched at */
+  double alo[DG_SHAPE_COLS], ahi[DG_SHAPE_COLS]; /* the amplitude's bounds over aref */
+} shapes;
+
+static void shapes_free(shapes *SH) {
+  for (int c = 0; c < SH->ncol; c++) free(SH->col[c]);
+  free(SH->colS);
+  memset(SH, 0, sizeof *SH);
+  SH->i = -1;
+}
+
+/* The term (text, amp, shape) of SH, added when new; -1 when SH is full. */
+static int shape_term_of(shapes *SH, const char *text, int amp, int shape) {
+  for (int w = 0; w < SH->nterm; w++)
+    if (SH->term[w].amp == amp && SH->term[w].shape == shape &&
+        same_text(SH->term[w].text_param, text))
+      return w;
+  if (SH->nterm >= 2 * PR_FX_MAXVAR) return -1;
+  SH->term[SH->nterm] = (shape_term){text, amp, shape, 0, 0};
+  return SH->nterm++;
+}
+
+/* The shapes of the first added fuel effect on the current model (nothing when none is
+ * added or it has no shape parameter). */
+static int shapes_make(pr_diag *D, const added_set *A, shapes *SH, bd_err *e) {
+  memset(SH, 0, sizeof *SH);
+  SH->i = -1;
+  int ia = -1;
+  for (int j = 0; j < A->n && j < D->nadded && ia < 0; j++)
+    if (D->added[j].fx->kind == PR_FX_FUEL) ia = j;
+  if (ia < 0) return 0;
+  const dg_inst *ai = &D->added[ia];
+  const pr_effect *fx = ai->fx;
+  for (int q = 0; q < fx->nvar; q++) {
+    const pr_fx_var *var = &fx->var[q];
+    if (var->shape < 0 || (var->amp2 >= 0 && var->shape2 < 0)) continue;
+    const int nt = var->amp2 >= 0 ? 2 : 1;
+    int t[2] = {-1, -1};
+    for (int u = 0; u < nt; u++)
+      t[u] = shape_term_of(SH, var->text_param, u ? var->amp2 : var->amp,
+                           u ? var->shape2 : var->shape);
+    if (t[0] < 0 || (nt > 1 && t[1] < 0)) continue;
+    int dup = 0;
+    for (int s = 0; s < SH->nst; s++)
+      dup |= SH->st[s].nt == nt && SH->st[s].t[0] == t[0] && SH->st[s].t[1] == t[1];
+    if (!dup) {
+      SH->st[SH->nst].var = q;
+      SH->st[SH->nst].nt = nt;
+      SH->st[SH->nst].t[0] = t[0];
+      SH->st[SH->nst].t[1] = t[1];
+      SH->nst++;
+    }
+  }
+  if (SH->nst == 0) return 0;
+  double lo[PR_FX_MAXP], hi[PR_FX_MAXP];
+  if (bounds(D, fx, lo, hi, e)) return -1;
+  const int per = SH->nterm * DG_SHAPE_GRID <= DG_SHAPE_COLS ? DG_SHAPE_GRID
+                                                              : DG_SHAPE_COLS / SH->nterm;
+  dg_inst in[DG_SHAPE_COLS];
+  int n = 0;
+  for (int w = 0; w < SH->nterm; w++) {
+    shape_term *tm = &SH->term[w];
+    double g[DG_SHAPE_GRID];
+    grid(lo[tm->shape], hi[tm->shape], per, g);
+    tm->c0 = n;
+    tm->n = per;
+    for (int q = 0; q < per; q++, n++) {
+      in[n] = (dg_inst){fx, "", {0}, tm->text_param, 0};
+      memcpy(in[n].v, ai->v, sizeof in[n].v);
+      for (int x = 0; x < fx->nvar; x++) { /* every term off but this one */
+        in[n].v[fx->var[x].amp] = 0;
+        if (fx->var[x].amp2 >= 0) in[n].v[fx->var[x].amp2] = 0;
+      }
+      SH->aref[n] = fx->param[tm->amp].step * 10;
+      in[n].v[tm->amp] = SH->aref[n];
+      in[n].v[tm->shape] = SH->val[n] = g[q];
+      SH->alo[n] = lo[tm->amp] / SH->aref[n];
+      SH->ahi[n] = hi[tm->amp] / SH->aref[n];
+    }
+  }
+  const long N = D->N, S = D->S;
+  ev v;
+  if (ev_make(D, &v, in, n, e) || ev_run(D, &v, 1, 0, 0, e)) {
+    ev_free(&v);
+    return -1;
+  }
+  double *simv = malloc(sizeof(double) * (size_t)N);
+  SH->colS = malloc(sizeof(double) * (size_t)(S * n));
+  int rc = simv && SH->colS ? 0 : -1;
+  if (!rc) ev_gather(D, &v, -1, simv);
+  for (int c = 0; !rc && c < n; c++) {
+    if (!(SH->col[c] = malloc(sizeof(double) * (size_t)N))) {
+      rc = -1;
+      break;
+    }
+    SH->ncol = c + 1;
+    ev_gather(D, &v, c, SH->col[c]);
+    /* watched, the probe scales the fuel with the effect; without it is what it would scale */
+    for (long s = 0; s < N; s++)
+      SH->col[c][s] *= simv[s] > 1e-9 ? clampd((simv[s] - A->contrib[ia][s]) / simv[s], 0, 2) : 0;
+    dg_agg(D, SH->col[c], SH->colS + (long)c * S);
+  }
+  ev_free(&v);
+  free(simv);
+  if (rc) {
+    shapes_free(SH);
+    return bd_err_set(e, NULL, 0, "out of memory");
+  }
+  SH->i = ia;
+  return 0;
+}
+
+/* A refit with the added effect SH->i at another shape. */
+typedef struct reshape {
+  double ss;                   /* fit-space sum of squares */
+  int st, c[2];                /* the structure and its terms' columns */
+  double a[2];                 /* their amplitudes over aref */
+  double beta[DG_LS_MAXP];     /* the factor on kch (if any), then each added effect's factor
+                                  less one (SH->i's unused) */
+} reshape;
+
+/* The best refit of the model cur with the change kch (N, or NULL; factor within lo[0]..hi[0])
+ * and the added effects (factor - 1 within their lo..hi, after kch's) with SH->i at each of
+ * its shapes; best->ss INFINITY when none. */
+static int reshape_fit(const pr_diag *D, const shapes *SH, const double *cur, const double *kch,
+                       const added_set *A, const double *lo, const double *hi, reshape *best) {
+  const long S = D->S;
+  const int k0 = kch != NULL, ia = SH->i;
+  best->ss = INFINITY;
+  if (ia < 0) return 0;
+  /* base columns: kch, the other added effects; then up to two terms */
+  int idx[DG_LS_MAXP], nb = 0;
+  if (k0) idx[nb++] = 0;
+  for (int j = 0; j < A->n; j++)
+    if (j != ia) idx[nb++] = k0 + j;
+  const int Pmax = nb + 2;
+  double *X = malloc(sizeof(double) * (size_t)(S * Pmax)), *y = malloc(sizeof(double) * (size_t)S);
+  double *a = malloc(sizeof(double) * (size_t)S), *B = malloc(sizeof(double) * (size_t)(S * nb + 1));
+  int rc = -1;
+  if (!X || !y || !a || !B) goto done;
+  for (int c = 0; c < nb; c++) {
+    dg_agg(D, idx[c] < k0 ? kch : A->contrib[idx[c] - k0], a);
+    for (long r = 0; r < S; r++) B[r * nb + c] = a[r];
+  }
+  dg_agg(D, cur, y);
+  dg_agg(D, A->contrib[ia], a);
+  for (long r = 0; r < S; r++) y[r] = D->mseg[r] - y[r] + a[r]; /* without the added effect */
+  for (int s = 0; s < SH->nst; s++) {
+    const int nt = SH->st[s].nt;
+    const shape_term *t0 = &SH->term[SH->st[s].t[0]], *t1 = nt > 1 ? &SH->term[SH->st[s].t[1]] : NULL;
+    const int P = nb + nt;
+    for (int q0 = 0; q0 < t0->n; q0++)
+      for (int q1 = 0; q1 < (t1 ? t1->n : 1); q1++) {
+        const int c[2] = {t0->c0 + q0, t1 ? t1->c0 + q1 : -1};
+        double blo[DG_LS_MAXP], bhi[DG_LS_MAXP], beta[DG_LS_MAXP];
+        for (int j = 0; j < nb; j++) {
+          blo[j] = lo[idx[j]];
+          bhi[j] = hi[idx[j]];
+          beta[j] = idx[j] < k0 ? 1 : 0;
+        }
+        for (int u = 0; u < nt; u++) {
+          blo[nb + u] = SH->alo[c[u]];
+          bhi[nb + u] = SH->ahi[c[u]];
+          beta[nb + u] = 0;
+        }
+        for (long r = 0; r < S; r++) {
+          for (int j = 0; j < nb; j++) X[r * P + j] = B[r * nb + j];
+          for (int u = 0; u < nt; u++) X[r * P + nb + u] = SH->colS[(long)c[u] * S + r];
+        }
+        if (bounded_ls(S, P, X, y, blo, bhi, beta)) goto done;
+        double ss = 0;
+        for (long r = 0; r < S; r++) {
+          double f = y[r];
+          for (int j = 0; j < P; j++) f -= X[r * P + j] * beta[j];
+          ss += f * f;
+        }
+        if (ss < best->ss) {
+          best->ss = ss;
+          best->st = s;
+          best->c[0] = c[0];
+          best->c[1] = c[1];
+          best->a[0] = beta[nb];
+          best->a[1] = nt > 1 ? beta[nb + 1] : 0;
+          for (int j = 0; j < DG_LS_MAXP; j++) best->beta[j] = 0;
+          for (int j = 0; j < nb; j++) best->beta[idx[j]] = beta[j];
+        }
+      }
+  }
+  rc = 0;
+done:
+  free(X);
+  free(y);
+  free(a);
+  free(B);
+  return rc;
+}
+
+/* The added effect SH->i's parameters and change (N, into ch) under refit rs. */
+static void reshape_apply(const pr_diag *D, const shapes *SH, const reshape *rs, double *v,
+                          double *ch) {
+  const dg_inst *ai = &D->added[SH->i];
+  const pr_effect *fx = ai->fx;
+  memcpy(v, ai->v, sizeof(double) * PR_FX_MAXP);
+  for (int x = 0; x < fx->nvar; x++) {
+    v[fx->var[x].amp] = 0;
+    if (fx->var[x].amp2 >= 0) v[fx->var[x].amp2] = 0;
+  }
+  for (long i = 0; ch && i < D->N; i++) ch[i] = 0;
+  for (int u = 0; u < SH->st[rs->st].nt; u++) {
+    const int c = rs->c[u];
+    const shape_term *tm = &SH->term[SH->st[rs->st].t[u]];
+    v[tm->amp] = rs->a[u] * SH->aref[c];
+    v[tm->shape] = SH->val[c];
+    for (long i = 0; ch && i < D->N; i++) ch[i] += rs->a[u] * SH->col[c][i];
+  }
+}
+
 /* The fit-space sum of squares of the model with only the added effects refitted (no
  * candidate): what a candidate refitted with them is judged against, since the refits alone
  * would give that much (*ss = ss0 when there is nothing to refit). */
 static int refit_only(const pr_diag *D, const double *cur, const added_set *A,
-                      const pr_diag_effect *rec, double ss0, double *ss) {
+                      const pr_diag_effect *rec, const shapes *SH, double ss0, double *ss) {
   *ss = ss0;
   if (A->n <= 0) return 0;
   double lo[PR_DIAG_MAX_ADDED], hi[PR_DIAG_MAX_ADDED], beta[PR_DIAG_MAX_ADDED];
@@ -896,8 +1195,10 @@ static int refit_only(const pr_diag *D, const double *cur, const added_set *A,
     lo[q] -= 1, hi[q] -= 1, beta[q] = 0;
   }
   double *t = malloc(sizeof(double) * (size_t)D->N), *tmp = malloc(sizeof(double) * (size_t)D->S);
-  const int rc = !t || !tmp || refit_fit(D, cur, NULL, A, lo, hi, beta, t) ? -1 : 0;
+  int rc = !t || !tmp || refit_fit(D, cur, NULL, A, lo, hi, beta, t) ? -1 : 0;
   if (!rc) *ss = fmin(ss0, ss_of(D, t, tmp));
+  reshape rs;
+  if (!rc && (rc = reshape_fit(D, SH, cur, NULL, A, lo, hi, &rs)) == 0) *ss = fmin(*ss, rs.ss);
   free(t);
   free(tmp);
   return rc;
@@ -907,8 +1208,9 @@ static int refit_only(const pr_diag *D, const double *cur, const added_set *A,
  * together to the residual in the fit space, within bounds. Keeps the result in k when it fits
  * better than k alone and moves an added effect by more than DG_REFIT_MIN. */
 static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added_set *A,
-                       const pr_diag_effect *rec) {
+                       const pr_diag_effect *rec, const shapes *SH) {
   k->nrefit = 0;
+  k->rs = 0;
   if (A->n <= 0 || !k->sim) return 0;
   const pr_fx_var *var = &k->fx->var[k->var];
   const long N = D->N;
@@ -918,10 +1220,12 @@ static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added
   factor_range(k->v[var->amp], k->lo[var->amp], k->hi[var->amp], &lo[0], &hi[0]);
   if (var->amp2 >= 0) factor_range(k->v[var->amp2], k->lo[var->amp2], k->hi[var->amp2], &lo[0], &hi[0]);
   added_ranges(A, rec, lo + 1, hi + 1);
-  for (int q = 0; q < P; q++)
-    if (!(lo[q] <= 1 && 1 <= hi[q])) return 0; /* at a bound already: as it is */
-  /* unknowns: the factor on k's change, and each added effect's factor minus one */
+  int inside = 1; /* every factor may stay 1: else the amplitudes stay as they are */
+  for (int q = 0; q < P; q++) inside &= lo[q] <= 1 && 1 <= hi[q];
+  /* unknowns: the factor on k's change, and each added effect's factor minus one (for the
+   * reshapes, one at a bound stays as it is) */
   for (int q = 0; q < P; q++) {
+    if (!(lo[q] <= 1 && 1 <= hi[q])) lo[q] = hi[q] = 1;
     if (q > 0) lo[q] -= 1, hi[q] -= 1;
     beta[q] = q == 0 ? 1 : 0;
   }
@@ -929,23 +1233,57 @@ static int joint_refit(const pr_diag *D, cand *k, const double *cur, const added
   int rc = -1;
   if (!kch || !t) goto done;
   for (long i = 0; i < N; i++) kch[i] = k->sim[i] - cur[i];
-  if (refit_fit(D, cur, kch, A, lo, hi, beta, t)) goto done;
-  rc = 0;
-  double moved = 0;
-  for (int c = 0; c < A->n; c++) moved = fmax(moved, fabs(beta[1 + c]));
-  if (!(moved > DG_REFIT_MIN)) goto done;
-  const double ss = ss_of(D, t, k->tmpS);
-  if (ss < k->ss) {
-    double own = 0;
-    for (long i = 0; i < N; i++) own += beta[0] * kch[i];
-    k->own_sum = own;
-    memcpy(k->sim, t, sizeof(double) * (size_t)N);
-    k->ss = ss;
-    k->v[var->amp] *= beta[0];
-    if (var->amp2 >= 0) k->v[var->amp2] *= beta[0];
-    k->nrefit = A->n;
-    for (int c = 0; c < A->n; c++) k->refit[c] = 1 + beta[1 + c];
+  const double k_ss = k->ss; /* as calibrated */
+  if (inside) {
+    if (refit_fit(D, cur, kch, A, lo, hi, beta, t)) goto done;
+    double moved = 0;
+    for (int c = 0; c < A->n; c++) moved = fmax(moved, fabs(beta[1 + c]));
+    const double ss = moved > DG_REFIT_MIN ? ss_of(D, t, k->tmpS) : INFINITY;
+    if (ss < k->ss) {
+      double own = 0;
+      for (long i = 0; i < N; i++) own += beta[0] * kch[i];
+      k->own_sum = own;
+      memcpy(k->sim, t, sizeof(double) * (size_t)N);
+      k->ss = ss;
+      k->nrefit = A->n;
+      for (int c = 0; c < A->n; c++) k->refit[c] = 1 + beta[1 + c];
+      k->v[var->amp] *= beta[0];
+      if (var->amp2 >= 0) k->v[var->amp2] *= beta[0];
+    }
   }
+  /* the first added fuel effect at another shape; the candidate's factor within its bounds and
+   * DG_RESHAPE_K (its calibration saw the added effect's shape take part of its share) */
+  lo[0] = 1 / DG_RESHAPE_K, hi[0] = DG_RESHAPE_K;
+  factor_range(k->v[var->amp], k->lo[var->amp], k->hi[var->amp], &lo[0], &hi[0]);
+  if (var->amp2 >= 0) factor_range(k->v[var->amp2], k->lo[var->amp2], k->hi[var->amp2], &lo[0], &hi[0]);
+  if (!(lo[0] <= 1 && 1 <= hi[0])) lo[0] = hi[0] = 1;
+  reshape rs;
+  if (reshape_fit(D, SH, cur, kch, A, lo, hi, &rs)) goto done;
+  rc = 0;
+  if (!(rs.ss < k->ss) || !(rs.ss < k_ss)) goto done;
+  if (!k->rs_ch && !(k->rs_ch = malloc(sizeof(double) * (size_t)N))) {
+    rc = -1;
+    goto done;
+  }
+  reshape_apply(D, SH, &rs, k->rs_v, k->rs_ch);
+  /* its amplitude: as calibrated times the reshape's factor (replacing an amplitude refit) */
+  const double f0 = rs.beta[0] / (k->nrefit ? beta[0] : 1);
+  k->v[var->amp] *= f0;
+  if (var->amp2 >= 0) k->v[var->amp2] *= f0;
+  double own = 0;
+  for (long i = 0; i < N; i++) {
+    own += rs.beta[0] * kch[i];
+    t[i] = cur[i] + rs.beta[0] * kch[i] - A->contrib[SH->i][i] + k->rs_ch[i];
+    for (int c = 0; c < A->n; c++)
+      if (c != SH->i) t[i] += rs.beta[1 + c] * A->contrib[c][i];
+  }
+  k->own_sum = own;
+  memcpy(k->sim, t, sizeof(double) * (size_t)N);
+  k->ss = ss_of(D, t, k->tmpS);
+  k->nrefit = A->n;
+  for (int c = 0; c < A->n; c++) k->refit[c] = c == SH->i ? 1 : 1 + rs.beta[1 + c];
+  k->rs = 1;
+  k->rs_var = SH->st[rs.st].var;
 done:
   free(kch);
   free(t);
@@ -974,6 +1312,7 @@ typedef struct calpool {
   double ss_ro;                 /* the added effects refitted alone (refit_only) */
   const added_set *A;           /* the effects added so far, refitted with each candidate */
   const pr_diag_effect *rec;    /* their records (parameters, bounds) */
+  const shapes *SH;             /* the first added fuel effect's other shapes */
 } calpool;
 
 /* Calibrate and judge the round's candidate i (dg_par_for). */
@@ -983,7 +1322,7 @@ static void cal_one(void *arg, int i) {
   k->tmpS = malloc(sizeof(double) * (size_t)p->D->S);
   if (!k->tmpS) k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
   else if (!(k->rc = calibrate(p->D, k, p->cur, p->plain0, &k->err))) {
-    if (joint_refit(p->D, k, p->cur, p->A, p->rec))
+    if (joint_refit(p->D, k, p->cur, p->A, p->rec, p->SH))
       k->rc = bd_err_set(&k->err, NULL, 0, "out of memory");
     else
       judge(p->D, k, p->cur, k->nrefit ? p->ss_ro : p->ss0);
@@ -994,10 +1333,11 @@ static void cal_one(void *arg, int i) {
 
 static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const double *cur,
                          const double *plain0, double ss0, const added_set *A,
-                         const pr_diag_effect *rec, bd_err *e) {
+                         const pr_diag_effect *rec, const shapes *SH, bd_err *e) {
   if (n <= 0) return 0;
-  calpool p = {D, cands, sel, cur, plain0, ss0, ss0, A, rec};
-  if (refit_only(D, cur, A, rec, ss0, &p.ss_ro)) return bd_err_set(e, NULL, 0, "out of memory");
+  calpool p = {D, cands, sel, cur, plain0, ss0, ss0, A, rec, SH};
+  if (refit_only(D, cur, A, rec, SH, ss0, &p.ss_ro))
+    return bd_err_set(e, NULL, 0, "out of memory");
   if (D->o.verbose && A->n > 0 && p.ss_ro < ss0)
     fprintf(stderr, "diagnose: the added effects refitted alone explain %.1f %% of the residual; "
             "a candidate refitted with them is judged against that\n", 100 * (ss0 - p.ss_ro) / ss0);
@@ -1022,6 +1362,35 @@ static int calibrate_all(pr_diag *D, cand *cands, const int *sel, int n, const d
 }
 
 /* ---- the loop -------------------------------------------------------------------------------------- */
+
+/* The calibrated parameters of an effect that are within 1 % of the range from a bound. */
+static unsigned at_bounds(const pr_diag_effect *x) {
+  unsigned m = 0;
+  for (int p = 0; p < x->fx->nparam; p++) {
+    if (!(x->cal & (1u << p))) continue;
+    const double d = 0.01 * (x->hi[p] - x->lo[p]);
+    if (x->v[p] <= x->lo[p] + d || x->v[p] >= x->hi[p] - d) m |= 1u << p;
+  }
+  return m;
+}
+
+/* A round's results of candidate k freed. */
+static void cand_clear(cand *k) {
+  free(k->sim);
+  free(k->rs_ch);
+  k->sim = k->rs_ch = NULL;
+}
+
+/* Added effect i as refitted with candidate k (its amplitudes scaled, or another shape). */
+static void refitted_inst(const cand *k, const added_set *A, const shapes *SH, int i,
+                          dg_inst *in) {
+  if (k->rs && i == SH->i) {
+    memcpy(in->v, k->rs_v, sizeof in->v);
+    in->text_param = in->fx->var[k->rs_var].text_param;
+  } else if (i < k->nrefit) {
+    scale_inst(in, A, i, k->refit[i]);
+  }
+}
 
 static int considered(const pr_diag *D, const pr_effect *fx) {
   for (int i = 0; i < D->nadded; i++)
@@ -1080,6 +1449,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
     r->noise_gps = N > 1 ? sqrt(d / (2.0 * (double)(N - 1))) : 0;
   }
   added_set A = {0};           /* the effects added, for the refits */
+  shapes SH = {.i = -1};       /* the first added fuel effect's other shapes, each round */
   int banned[64] = {0};        /* effects that fitted worse once re-simulated */
   char kept_why[64][160];      /* and why */
   assert(pr_neffects <= 64);
@@ -1215,7 +1585,9 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       }
       sel[ncal++] = order[a];
     }
-    if (calibrate_all(D, cands, sel, ncal, cur, plain0, ss0, &A, r->added, e)) goto done;
+    shapes_free(&SH);
+    if (ncal > 0 && shapes_make(D, &A, &SH, e)) goto done;
+    if (calibrate_all(D, cands, sel, ncal, cur, plain0, ss0, &A, r->added, &SH, e)) goto done;
     for (int a = 0; a < ncal; a++) {
       const cand *k = &cands[sel[a]];
       if (D->o.verbose)
@@ -1261,7 +1633,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
           dg_inst set[PR_DIAG_MAX_ADDED + 1]; /* the added ones, refitted with it, and it */
           for (int i = 0; i < D->nadded; i++) {
             set[i] = D->added[i];
-            if (i < k->nrefit) scale_inst(&set[i], &A, i, k->refit[i]);
+            refitted_inst(k, &A, &SH, i, &set[i]);
           }
           dg_inst *in = &set[D->nadded];
           *in = (dg_inst){k->fx, "", {0}, k->fx->var[k->var].text_param, 1};
@@ -1332,11 +1704,25 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
     if (best < 0) break;
     /* add it, with the added ones' amplitudes as refitted with it */
     cand *k = &cands[best];
+    char first_var[48] = "";        /* a reshaped effect's first probe */
     dg_inst prev_added[PR_DIAG_MAX_ADDED];
     pr_diag_effect prev_rec[PR_DIAG_MAX_ADDED];
     memcpy(prev_added, D->added, sizeof prev_added);
     memcpy(prev_rec, r->added, sizeof prev_rec);
     for (int i = 0; i < k->nrefit; i++) {
+      if (k->rs && i == SH.i) {
+        const pr_fx_var *nv = &D->added[i].fx->var[k->rs_var];
+        if (D->o.verbose)
+          fprintf(stderr, "diagnose:   %s refitted with %s at another shape (as the probe "
+                  "'%s')\n", D->added[i].fx->name, k->fx->name, nv->label);
+        refitted_inst(k, &A, &SH, i, &D->added[i]);
+        memcpy(r->added[i].v, k->rs_v, sizeof r->added[i].v);
+        r->added[i].cal = nv->cal;
+        r->added[i].at_bound = at_bounds(&r->added[i]);
+        snprintf(first_var, sizeof first_var, "%s", r->added[i].variant);
+        snprintf(r->added[i].variant, sizeof r->added[i].variant, "%s", nv->label);
+        continue;
+      }
       if (k->refit[i] == 1) continue;
       if (D->o.verbose)
         fprintf(stderr, "diagnose:   %s's amplitude refitted with %s: x %.3f\n",
@@ -1406,10 +1792,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
       snprintf(k->why, sizeof k->why, "calibrated it explained %.1f %%, but re-simulated with "
                "the driver trace learnt again it fits worse", 100 * k->share);
       memcpy(kept_why[best], k->why, sizeof kept_why[best]);
-      for (int x = 0; x < pr_neffects; x++) {
-        free(cands[x].sim);
-        cands[x].sim = NULL;
-      }
+      for (int x = 0; x < pr_neffects; x++) cand_clear(&cands[x]);
       continue;
     }
     free(saved);
@@ -1427,6 +1810,21 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
     double own = s1 - fuel_prev;
     for (long i = 0; i < N; i++) c[i] = cur[i] - res[i];
     for (int j = 0; j < k->nrefit; j++) {
+      if (k->rs && j == SH.i) { /* its change: the reshape's */
+        double d = 0, sn = 0;
+        for (long i = 0; i < N; i++) {
+          c[i] -= k->rs_ch[i] - A.contrib[j][i];
+          d += k->rs_ch[i] - A.contrib[j][i];
+          sn += k->rs_ch[i];
+          A.contrib[j][i] = k->rs_ch[i];
+        }
+        own -= d;
+        r->added[j].d_fuel_pct = m0 > 0 ? 100 * sn / m0 : 0;
+        snprintf(D->added[j].note, sizeof D->added[j].note, "fuel %+.2f %% (refitted with %s "
+                 "at another shape, as the probe '%s'; first calibrated from the probe '%s')",
+                 r->added[j].d_fuel_pct, k->fx->name, r->added[j].variant, first_var);
+        continue;
+      }
       const double f = k->refit[j];
       double sj = 0;
       for (long i = 0; i < N; i++) {
@@ -1451,10 +1849,7 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
     snprintf(in->note, sizeof in->note, "explained %.1f %% of the residual's sum of squares, "
              "fuel %+.2f %% (calibrated from the probe '%s')", out->explained_pct, out->d_fuel_pct,
              k->fx->var[k->var].label);
-    for (int x = 0; x < pr_neffects; x++) {
-      free(cands[x].sim);
-      cands[x].sim = NULL;
-    }
+    for (int x = 0; x < pr_neffects; x++) cand_clear(&cands[x]);
     last_round_valid = 0;
   }
   /* what was not added, and why (from the last round) */
@@ -1479,7 +1874,8 @@ int dg_loop(pr_diag *D, pr_diag_result *r, bd_err *e) {
   r->unexplained_pct = ss_before > 0 ? 100 * ss1_of(D, cur) / ss_before : 0;
   rc = 0;
 done:
-  for (int x = 0; cands && x < pr_neffects; x++) free(cands[x].sim);
+  for (int x = 0; cands && x < pr_neffects; x++) cand_clear(&cands[x]);
+  shapes_free(&SH);
   for (int i = 0; i < A.n; i++) free(A.contrib[i]);
   free(cands);
   free(cur);

@@ -105,6 +105,27 @@ tot = sum(x["fuel_change_pct"] for x in d["added"])
 assert abs(tot - (d["after"]["fuel_error_pct"] - d["before"]["fuel_error_pct"])) < 0.05, tot
 PY
 
+# ---- the same with a slower cold start (tau 257 s): the first calibration's cold start takes
+# a long decay that absorbs the accessory load's share, which no amplitude refit gives back;
+# refitted at another shape with the accessory load, it does (before, only cold_start) ----
+"$ALPHASIM" synth "$car" --data "$data" --cycle udds --effect cold_start --param tau=257 \
+  --param gain=0.16 --effect accessory_load --param P=300 --noise 0.025 --noise-rel 0.015 \
+  --lag 1.2 --seed 117 -q -o "$tmp/pair2.csv" 2>"$tmp/err" || fail "synth pair 2: $(cat "$tmp/err")"
+"$ALPHASIM" diagnose "$car" "$tmp/pair2.csv" --data "$data" --json \
+  --effects cold_start,accessory_load,road_grade,tc_slip,spin_loss \
+  >"$tmp/pair2.json" 2>"$tmp/err" || fail "diagnose pair 2: $(cat "$tmp/err")"
+python3 - "$tmp/pair2.json" <<'PY' && ok "both effects of a pair found, the first refitted at another shape" || fail "pair 2: $(head -c 600 "$tmp/pair2.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+a = {x["effect"]: x for x in d["added"]}
+assert list(a) == ["cold_start", "accessory_load"], list(a)
+assert 100 < a["accessory_load"]["params"]["P"] < 450, a["accessory_load"]
+assert "tau" in a["cold_start"]["params"], a["cold_start"]  # decaying with time, as injected
+assert abs(d["after"]["fuel_error_pct"]) < 0.25 * abs(d["before"]["fuel_error_pct"]), d["after"]
+tot = sum(x["fuel_change_pct"] for x in d["added"])
+assert abs(tot - (d["after"]["fuel_error_pct"] - d["before"]["fuel_error_pct"])) < 0.05, tot
+PY
+
 # ---- noise alone (a HWFET, with engine speed and gear): nothing added; the optional channels
 # are compared ----
 "$ALPHASIM" synth "$car" --data "$data" --cycle hwfet --noise 0.03 --noise-rel 0.02 --lag 0.8 \
