@@ -1,4 +1,5 @@
 /* bd_build.c: flatten the netlist: parameter scopes, block instances, wires through subsystems. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -121,6 +122,7 @@ typedef struct builder {
   scope **scopes;            /* all scopes, freed at the end */
   int nscopes, capscopes;
   bd_err open;               /* keep_on_error: the first open input (reported, not fatal) */
+  unsigned char set_used[256]; /* path overrides applied (BD_MAX_SETS) */
 } builder;
 
 static sentry *scope_find_local(scope *s, const char *name) {
@@ -797,6 +799,8 @@ static int add_log(builder *B, term t, const char *name, const char *unit, const
 
 /* Instantiate diagram d with scope sc under prefix; px_first: its port proxies (inports first,
  * then outports), -1 at the root. sub: this instance's subsystem index (-1 root). */
+static int apply_path_overrides(builder *B, scope *cs, const char *path, bd_err *e);
+
 static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char *prefix,
                        int px_first, int sub, int depth, bd_err *e) {
   if (depth > BD_SUBSYSTEM_MAX_DEPTH)
@@ -838,6 +842,7 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
         en->line = op->line;
         en->eval = sc; /* overrides are written in, and evaluated in, the parent */
       }
+      if (apply_path_overrides(B, cs, path, e)) goto done;
       int first = B->npx;
       for (int p = 0; p < def->ninports + def->noutports; p++) {
         int pxi = add_proxy(B, e);
@@ -1045,8 +1050,137 @@ static int chase(builder *B, term t, term *out, const char *file, int line, bd_e
   return 0;
 }
 
+/* ---- command-line overrides (--set) -------------------------------------------------------- */
+
+/* Most overrides on one command line whose use is tracked (path overrides must each reach an
+ * instance). */
+#define BD_MAX_SETS 256
+
+/* The unit text a parameter's value is written in, following refs (NULL: none, or unknown). */
+static const char *entry_unit(const sentry *en) {
+  for (int k = 0; en && k <= BD_PARAM_MAX_DEPTH; k++) {
+    if (!en->ref) return en->unit;
+    en = scope_find(en->eval, en->ref);
+  }
+  return NULL;
+}
+
+/* What an override's text is: 0 a bare numeric expression (numbers, operators, vector
+ * literals: no names and no unit), 1 a single number with a unit ("4000[lb]": *num and *unit
+ * its parts, in pool), 2 anything else (names, functions, several units; evaluated in SI). */
+static int override_kind(builder *B, const char *t, const char **num, const char **unit) {
+  const char *p = t;
+  int names = 0, units = 0;
+  while (*p) {
+    if (isdigit((unsigned char)*p) || (*p == '.' && isdigit((unsigned char)p[1]))) {
+      char *end;
+      (void)strtod(p, &end);
+      p = end;
+      if (*p == '[') { /* a unit suffix */
+        units++;
+        const char *q = strchr(p, ']');
+        if (!q) return 2;
+        p = q + 1;
+      }
+    } else if (isalpha((unsigned char)*p) || *p == '_') {
+      names = 1;
+      while (isalnum((unsigned char)*p) || *p == '_') p++;
+    } else {
+      p++;
+    }
+  }
+  if (!names && !units) return 0;
+  if (names || units > 1) return 2;
+  /* one unit: a single (signed) number with it, else a compound expression */
+  const char *a = t;
+  while (isspace((unsigned char)*a)) a++;
+  const char *b = a;
+  if (*b == '+' || *b == '-') b++;
+  char *end;
+  (void)strtod(b, &end);
+  if (end == b || *end != '[') return 2;
+  const char *q = strchr(end, ']');
+  const char *r = q + 1;
+  while (isspace((unsigned char)*r)) r++;
+  if (*r) return 2;
+  *num = pool_printf(B->pool, "%.*s", (int)(end - a), a);
+  *unit = pool_printf(B->pool, "%.*s", (int)(q - end - 1), end + 1);
+  return *num && *unit ? 1 : -1;
+}
+
+/* Edit distance of a and b, for "did you mean" (bounded: longer names are not compared). */
+static int edit_distance(const char *a, const char *b) {
+  enum { M = 64 };
+  const size_t la = strlen(a), lb = strlen(b);
+  if (la >= M || lb >= M) return M;
+  int d[M + 1], prev;
+  for (size_t j = 0; j <= lb; j++) d[j] = (int)j;
+  for (size_t i = 1; i <= la; i++) {
+    prev = d[0];
+    d[0] = (int)i;
+    for (size_t j = 1; j <= lb; j++) {
+      const int t = d[j];
+      const int sub = prev + (a[i - 1] != b[j - 1]);
+      const int del = d[j] + 1, ins = d[j - 1] + 1;
+      d[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+      prev = t;
+    }
+  }
+  return d[lb];
+}
+
+/* ", did you mean 'x'?" for the entry of s closest to name (empty when none is close). */
+static void did_you_mean(const scope *s, const char *name, char *buf, size_t n) {
+  int best = 3 + (int)strlen(name) / 4;
+  const char *hit = NULL;
+  for (int i = 0; i < s->nent; i++) {
+    const int d = edit_distance(name, s->ent[i].name);
+    if (d < best) best = d, hit = s->ent[i].name;
+  }
+  if (hit) snprintf(buf, n, " (did you mean '%s'?)", hit);
+  else if (n) buf[0] = '\0';
+}
+
+/* Override entry en of scope sc with text value (the whole --set argument: spec). A bare
+ * number takes the unit the parameter is written in; a number with a unit must have its
+ * dimension; an expression may use the parameter's own value (its name then means the value
+ * the file gives it) and the other parameters of sc. */
+static int apply_override(builder *B, scope *sc, sentry *en, const char *value, const char *spec,
+                          bd_err *e) {
+  const char *decl = entry_unit(en), *num = NULL, *unit = NULL;
+  const int kind = override_kind(B, value, &num, &unit);
+  if (kind < 0) return bd_err_set(e, NULL, 0, "out of memory");
+  if (kind == 1 && decl) {
+    bd_unit g, w;
+    const int urc = bd_unit_parse(unit, &g);
+    if (urc) return unit_error(e, "command line", 0, "--set", unit, urc);
+    if (bd_unit_parse(decl, &w) == 0 && !bd_unit_same_dim(&g, &w))
+      return bd_err_set(e, "command line", 0, "--set %s: unit '%s' does not fit parameter '%s' "
+                        "(written in %s)", spec, unit, en->name, decl);
+  }
+  /* the value the file gives it, under its own name, for the override's expression */
+  scope *ov = scope_new(B, sc, sc->what);
+  if (!ov || !(ov->ent = calloc(1, sizeof(sentry)))) return bd_err_set(e, NULL, 0, "out of memory");
+  ov->ent[0] = *en;
+  ov->ent[0].num = (bd_vec){0};
+  ov->ent[0].state = 0;
+  ov->nent = 1;
+  if (bd_hash_add(&ov->names, en->name, 0, NULL) < 0) return bd_err_set(e, NULL, 0, "out of memory");
+  en->value = kind == 1 ? num : value;
+  en->unit = kind == 0 ? decl : kind == 1 ? unit : NULL;
+  en->ref = NULL;
+  en->file = "command line";
+  en->line = 0;
+  en->eval = ov;
+  return 0;
+}
+
+/* The --set overrides of root parameters (names without '/'); those with a path
+ * (inst/inst/param) are applied as their instances are built (apply_path_overrides). */
 static int apply_overrides(builder *B, scope *root, bd_err *e) {
   const bd_opts *o = &B->m->opts;
+  if (o->nset > BD_MAX_SETS)
+    return bd_err_set(e, "command line", 0, "more than %d --set overrides", BD_MAX_SETS);
   for (int i = 0; i < o->nset; i++) {
     const char *s = o->set[i];
     const char *eq = strchr(s, '=');
@@ -1054,18 +1188,57 @@ static int apply_overrides(builder *B, scope *root, bd_err *e) {
       return bd_err_set(e, "command line", 0, "--set '%s': expected NAME=VALUE", s);
     char *name = pool_printf(B->pool, "%.*s", (int)(eq - s), s);
     if (!name) return bd_err_set(e, NULL, 0, "out of memory");
+    if (strchr(name, '/')) continue;
     sentry *en = scope_find_local(root, name);
-    if (!en)
-      return bd_err_set(e, "command line", 0, "--set %s: the diagram has no parameter '%s'", s,
-                        name);
-    en->value = eq + 1;
-    en->ref = NULL;
-    en->unit = NULL;
-    en->file = "command line";
-    en->line = 0;
-    /* evaluated in a scope above the root, so it may use other root parameters
-     * but not itself */
-    en->eval = root;
+    if (!en) {
+      char hint[96];
+      did_you_mean(root, name, hint, sizeof hint);
+      return bd_err_set(e, "command line", 0, "--set %s: the diagram has no parameter '%s'%s", s,
+                        name, hint);
+    }
+    if (apply_override(B, root, en, eq + 1, s, e)) return -1;
+  }
+  return 0;
+}
+
+/* The --set overrides whose path is instance path's (inst/param), on its scope cs. */
+static int apply_path_overrides(builder *B, scope *cs, const char *path, bd_err *e) {
+  const bd_opts *o = &B->m->opts;
+  const size_t lp = strlen(path);
+  for (int i = 0; i < o->nset && i < BD_MAX_SETS; i++) {
+    const char *s = o->set[i], *eq = strchr(s, '=');
+    if (!eq) continue;
+    const char *slash = NULL;
+    for (const char *q = s; q < eq; q++)
+      if (*q == '/') slash = q;
+    if (!slash || (size_t)(slash - s) != lp || strncmp(s, path, lp)) continue;
+    char *name = pool_printf(B->pool, "%.*s", (int)(eq - slash - 1), slash + 1);
+    if (!name) return bd_err_set(e, NULL, 0, "out of memory");
+    sentry *en = scope_find_local(cs, name);
+    if (!en) {
+      char hint[96];
+      did_you_mean(cs, name, hint, sizeof hint);
+      return bd_err_set(e, "command line", 0, "--set %s: subsystem '%s' has no parameter '%s'%s",
+                        s, path, name, hint);
+    }
+    if (apply_override(B, cs, en, eq + 1, s, e)) return -1;
+    B->set_used[i] = 1;
+  }
+  return 0;
+}
+
+/* Every path override reached its instance. */
+static int check_path_overrides(builder *B, bd_err *e) {
+  const bd_opts *o = &B->m->opts;
+  for (int i = 0; i < o->nset && i < BD_MAX_SETS; i++) {
+    const char *s = o->set[i], *eq = strchr(s, '=');
+    if (!eq || B->set_used[i]) continue;
+    const char *slash = NULL;
+    for (const char *q = s; q < eq; q++)
+      if (*q == '/') slash = q;
+    if (slash)
+      return bd_err_set(e, "command line", 0, "--set %s: the diagram has no subsystem instance "
+                        "'%.*s'", s, (int)(slash - s), s);
   }
   return 0;
 }
@@ -1158,6 +1331,7 @@ int bd_build(bd_model *m, bd_err *e) {
   m->nscopes_ = B.nscopes;
   if (bd_solver_settings(m, e)) goto done;
   if (instantiate(&B, root, rs, "", -1, -1, 0, e)) goto done;
+  if (check_path_overrides(&B, e)) goto done;
   if (add_inport_defaults(&B, e)) goto done;
   /* resolve connections */
   for (int bi = 0; bi < m->nblocks; bi++) {
