@@ -73,10 +73,14 @@ libalphasim_a_SOURCES = \
 	src/engine/en_friction.c \
 	src/engine/en_fit.c \
 	src/engine/en_grid.c \
+	src/engine/en_scale.c \
+	src/engine/en_scale.h \
 	src/plot/pl_gnuplot.c \
 	src/plot/pl_gnuplot.h \
 	src/plot/pl_map.c \
-	src/plot/pl_map.h
+	src/plot/pl_map.h \
+	src/plot/pl_diff.c \
+	src/plot/pl_diff.h
 # block library: one line per file (merge-friendly)
 libalphasim_a_SOURCES += blocks/blocks.h
 libalphasim_a_SOURCES += blocks/core/abs.c
@@ -177,6 +181,7 @@ alphasim_SOURCES += src/cli/cmd_map.c
 alphasim_SOURCES += src/cli/cmd_plot.c
 alphasim_SOURCES += src/cli/cmd_diagnose.c
 alphasim_SOURCES += src/cli/cmd_synth.c
+alphasim_SOURCES += src/cli/cmd_engine.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \
