@@ -226,6 +226,7 @@ unit_tests += tests/unit/test_proc_run
 unit_tests += tests/unit/test_vehicle
 unit_tests += tests/unit/test_controllers
 unit_tests += tests/unit/test_engine_map
+unit_tests += tests/unit/test_engine_scale
 unit_tests += tests/unit/test_transmission
 unit_tests += tests/unit/test_packed
 unit_tests += tests/unit/test_meas
@@ -259,6 +260,7 @@ tests_unit_test_proc_run_SOURCES = tests/unit/test_proc_run.c tests/unit/testlib
 tests_unit_test_vehicle_SOURCES = tests/unit/test_vehicle.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_controllers_SOURCES = tests/unit/test_controllers.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_engine_map_SOURCES = tests/unit/test_engine_map.c tests/unit/testlib.h
+tests_unit_test_engine_scale_SOURCES = tests/unit/test_engine_scale.c tests/unit/testlib.h
 tests_unit_test_transmission_SOURCES = tests/unit/test_transmission.c tests/unit/testlib.h tests/unit/testsim.h
 tests_unit_test_packed_SOURCES = tests/unit/test_packed.c tests/unit/testlib.h
 tests_unit_test_meas_SOURCES = tests/unit/test_meas.c tests/unit/testlib.h
@@ -459,7 +461,15 @@ validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	  validate || st=1; \
 	python3 $(srcdir)/tests/validate/validate_diagnose.py ./alphasim$(EXEEXT) \
 	  $(srcdir)/diagrams/vehicles/camry_2018.xml $(srcdir)/data validate/synthetic || st=1; \
+	python3 $(srcdir)/tests/validate/validate_engine_scaling.py ./alphasim$(EXEEXT) \
+	  $(abs_top_srcdir) validate/engine_scaling || st=1; \
 	exit $$st
+
+# The engine-scaling comparison alone (doc/engine-scaling.md): validate/engine_scaling/report.md
+validate-engine-scaling: alphasim$(EXEEXT)
+	python3 $(srcdir)/tests/validate/validate_engine_scaling.py ./alphasim$(EXEEXT) \
+	  $(abs_top_srcdir) validate/engine_scaling
+.PHONY: validate-engine-scaling
 
 # The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
 # (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
@@ -475,6 +485,7 @@ update-diagnosed: alphasim$(EXEEXT)
 
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
+	tests/validate/validate_engine_scaling.py \
 	tests/validate/validate_diagnosed_camry.sh
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a

@@ -158,6 +158,31 @@ static int draw_diff(const char *out, const en_diff *d, const pl_diff_opts *o, i
   return rc;
 }
 
+/* The file writing path would reach, as "REALDIR/NAME" (symlinks followed; the file need not
+ * exist); NULL when its directory does not exist. malloc'd. */
+static char *out_name(const char *path) {
+  char *t = bd_out_target(path), *r = NULL;
+  if (!t) return NULL;
+  char *slash = strrchr(t, '/');
+  const char *dir = slash ? (slash == t ? "/" : t) : ".", *name = slash ? slash + 1 : t;
+  if (slash && slash != t) *slash = '\0';
+  char *d = realpath(dir, NULL);
+  if (d && asprintf(&r, "%s/%s", d, name) < 0) r = NULL;
+  free(d);
+  free(t);
+  return r;
+}
+
+/* Nonzero when writing a and b would write one file (or both are standard output). */
+static int same_file(const char *a, const char *b) {
+  if (bd_out_is_stdout(a) || bd_out_is_stdout(b)) return bd_out_is_stdout(a) && bd_out_is_stdout(b);
+  char *x = out_name(a), *y = out_name(b);
+  const int same = x && y && !strcmp(x, y);
+  free(x);
+  free(y);
+  return same;
+}
+
 static int engine_scale(int argc, char **argv) {
   static const struct option lo[] = {
       {"output", required_argument, NULL, 'o'},   {"displacement", required_argument, NULL, 1},
@@ -210,8 +235,8 @@ static int engine_scale(int argc, char **argv) {
   if (!disp_L)
     return cli_usage_error(cmd, "--displacement L is required (the target swept volume in "
                            "litres, e.g. 1.5)");
-  if (plot && bd_out_is_stdout(plot) && bd_out_is_stdout(out))
-    return cli_usage_error(cmd, "-o and --plot cannot both be standard output");
+  if (plot && same_file(out, plot))
+    return cli_usage_error(cmd, "-o and --plot name the same file '%s'", plot);
   {
     cli_inputs in = {0};
     cli_inputs_add(&in, src);
