@@ -328,6 +328,7 @@ script_tests += tests/scripts/test_cmd_test.sh
 script_tests += tests/scripts/test_vehicles.sh
 script_tests += tests/scripts/test_map.sh
 script_tests += tests/scripts/test_maps.sh
+script_tests += tests/scripts/test_engine.sh
 script_tests += tests/scripts/test_plot.sh
 script_tests += tests/scripts/test_diagnose.sh
 script_tests += tests/scripts/test_diagnosed_camry.sh

@@ -279,9 +279,8 @@ static int engine_scale(int argc, char **argv) {
       goto out;
     }
     char title[512], la[160], lb[160];
-    snprintf(title, sizeof title, "%s scaled to %.4g L %s: BSFC change of the adjustments "
-             "against proportional resizing", base_name(src), disp_L,
-             en_arch_name(o.cylinders));
+    snprintf(title, sizeof title, "%s to %.4g L %s: BSFC, adjusted / proportionally resized",
+             base_name(src), disp_L, en_arch_name(o.cylinders));
     snprintf(la, sizeof la, "WOT, scaled");
     snprintf(lb, sizeof lb, "WOT, proportionally resized");
     const pl_diff_opts dopt = {title, la, lb};

@@ -106,7 +106,8 @@ def main():
     runs = [("honda", "Honda 1.5 L (measured)"), ("ford_to_honda", "Ford 1.6 scaled to 1.498 L"),
             ("ford_to_honda_prop", "Ford 1.6 proportionally resized to 1.498 L"),
             ("ford", "Ford 1.6 L (measured)"), ("honda_to_ford", "Honda 1.5 scaled to 1.596 L"),
-            ("honda_to_ford_prop", "Honda 1.5 proportionally resized to 1.596 L")]
+            ("honda_to_ford_prop", "Honda 1.5 proportionally resized to 1.596 L"),
+            ("toyota", "Toyota 2.5 L (measured)"), ("mazda", "Mazda 2.5 L (measured)")]
     for k, _ in runs:
         m = maps[k]
         text = run([alphasim, "test", vehicle, "--cycle", "ftp,hwfet,us06,combined", "--json",
@@ -146,6 +147,12 @@ def main():
                 cells = ["%.1f (%+.2f %%)" % (co2[k][i], 100 * (co2[k][i] / vb - 1))
                          for k in (src_, pr, sc)]
                 f.write("| %s | %.1f | %s |\n" % (label, vb, " | ".join(cells)))
+        f.write("\n## CO2 [g/mi], the reference: two NA designs of one size, no scaling\n\n")
+        f.write("| cycle | Toyota 2.5 L (measured) | Mazda 2.5 L (measured) |\n|---|---|---|\n")
+        for i, (label, _, _) in enumerate(PHASES):
+            f.write("| %s | %.1f | %.1f (%+.2f %%) |\n" %
+                    (label, co2["toyota"][i], co2["mazda"][i],
+                     100 * (co2["mazda"][i] / co2["toyota"][i] - 1)))
     sys.stdout.write(open(os.path.join(out, "report.md")).read())
     return 0
 
