@@ -376,7 +376,7 @@ update-engine-maps: alphasim$(EXEEXT)
 .PHONY: update-engine-maps
 
 clean-local:
-	rm -rf tests/regress tests/fuzz/out
+	rm -rf tests/regress tests/fuzz/out validate/engine_scaling
 
 # ---- fuzzing: `make fuzz` (not part of `make check`; see doc/security.md) ----
 # libFuzzer harnesses tests/fuzz/fuzz_*.c, built with clang (FUZZ_CC, found by configure) and
