@@ -326,6 +326,7 @@ script_tests += tests/scripts/test_run.sh
 script_tests += tests/scripts/test_compare.sh
 script_tests += tests/scripts/test_cmd_test.sh
 script_tests += tests/scripts/test_set.sh
+script_tests += tests/scripts/test_logging.sh
 script_tests += tests/scripts/test_vehicles.sh
 script_tests += tests/scripts/test_map.sh
 script_tests += tests/scripts/test_maps.sh

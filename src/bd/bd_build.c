@@ -702,6 +702,43 @@ static int resolve_src(builder *B, const name_ent *tab, int ntab, const char *sp
   return bd_err_set(e, file, line, "'%s' is an outport of this diagram and cannot drive a wire", nm);
 }
 
+/* A logged signal by path below the diagram ("engine/electrical/battery.SOC" in the vehicle,
+ * prefix its instance path): a block's output, or a subsystem instance's outport, built
+ * already (the diagram's instances are, with everything inside them). */
+static int resolve_path_src(builder *B, const char *prefix, const char *spec, const char *file,
+                            int line, term *t, bd_err *e) {
+  char nm[256];
+  const char *port;
+  split_ref(spec, nm, sizeof nm, &port);
+  char *full = pool_printf(B->pool, "%s%s", prefix, nm);
+  if (!full) return bd_err_set(e, file, line, "out of memory");
+  const bd_model *m = B->m;
+  char list[512];
+  for (int bi = 0; bi < m->nblocks; bi++) {
+    const bd_block *b = &m->blocks[bi];
+    if (strcmp(b->path, full)) continue;
+    for (int i = 0; i < b->n_out; i++)
+      if (port ? !strcmp(b->out[i].name, port) : b->n_out == 1) {
+        *t = (term){1, bi, i};
+        return 0;
+      }
+    port_list(list, sizeof list, b->out, b->n_out);
+    return port ? bd_err_set(e, file, line, "block '%s' (%s) has no output port '%s' (outputs: %s)",
+                             nm, b->type->name, port, list)
+                : bd_err_set(e, file, line, "block '%s' has %d outputs; name one of: %s", nm,
+                             b->n_out, list);
+  }
+  for (int i = 0; port && i < B->npx; i++) {
+    const proxy *P = &B->px[i];
+    if (!P->is_in && !strcmp(P->inst_path, full) && !strcmp(P->port, port)) {
+      *t = (term){2, i, 0};
+      return 0;
+    }
+  }
+  return bd_err_set(e, file, line, "no block or subsystem output '%s' below this diagram (from "
+                    "'%s')", spec, spec);
+}
+
 /* Connect term t to a destination reference. */
 static int connect_dst(builder *B, const name_ent *tab, int ntab, const char *spec, term t,
                        const char *from, const char *file, int line, bd_err *e) {
@@ -922,7 +959,10 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
   for (int i = 0; i < d->nlogs; i++) {
     const bd_nl_log *l = &d->logs[i];
     term t;
-    if (resolve_src(B, tab, k, l->signal, d->file, l->line, &t, e)) goto done;
+    const char *dot = strchr(l->signal, '.'), *slash = strchr(l->signal, '/');
+    if (slash && (!dot || slash < dot) ? resolve_path_src(B, prefix, l->signal, d->file, l->line, &t, e)
+                                       : resolve_src(B, tab, k, l->signal, d->file, l->line, &t, e))
+      goto done;
     char *name = l->as ? pool_printf(B->pool, "%s%s", prefix, l->as)
                        : pool_printf(B->pool, "%s%s", prefix, l->signal);
     if (!name || add_log(B, t, name, l->unit, d->file, l->line, e)) goto done;
@@ -1310,6 +1350,23 @@ static int add_sink_logs(builder *B, bd_err *e) {
   return 0;
 }
 
+/* The unit of the inputs output (blk, port) drives, when they all declare the same one (a
+ * generic block's output into a force or power input): NULL when none does or they differ. */
+static const char *consumer_unit(const bd_model *m, int blk, int port) {
+  const char *u = NULL;
+  for (int bi = 0; bi < m->nblocks; bi++) {
+    const bd_block *b = &m->blocks[bi];
+    for (int i = 0; i < b->n_in; i++) {
+      if (b->conn[i].blk != blk || b->conn[i].port != port) continue;
+      const char *w = b->in[i].unit;
+      if (!w || !*w || !strcmp(w, "*")) continue;
+      if (u && strcmp(u, w)) return NULL;
+      u = w;
+    }
+  }
+  return u;
+}
+
 static int log_none(const bd_opts *o) {
   for (int i = 0; i < o->nlog; i++)
     if (!strcmp(o->log[i], "none")) return 1;
@@ -1378,6 +1435,7 @@ int bd_build(bd_model *m, bd_err *e) {
       L->port = r.b;
       const char *un = B.logs[i].unit;
       if (!un) un = m->blocks[r.a].out[r.b].unit;
+      if (!un || !strcmp(un, "*")) un = consumer_unit(m, r.a, r.b);
       if (un) {
         int urc = bd_unit_parse(un, &L->unit);
         if (urc) {

@@ -47,7 +47,9 @@ static const unit_def units[] = {
     {"C", 1, 0, {0, 0, 1, 0, 1}}, {"Ah", 3600, 0, {0, 0, 1, 0, 1}},
     {"mAh", 3.6, 0, {0, 0, 1, 0, 1}},
     /* frequency and angular speed */
-    {"Hz", 1, 0, {0, 0, -1}}, {"rpm", 2 * PI_ / 60, 0, {0, 0, -1}},
+    /* Hz counts cycles per second as rpm counts revolutions per minute: 1 Hz = 60 rpm = 2 pi
+     * rad/s (a rate in plain 1/s is written "1/s") */
+    {"Hz", 2 * PI_, 0, {0, 0, -1}}, {"rpm", 2 * PI_ / 60, 0, {0, 0, -1}},
     /* speed */
     {"mph", MI_M / 3600, 0, {1, 0, -1}}, {"kph", 1 / 3.6, 0, {1, 0, -1}},
     {"kmh", 1 / 3.6, 0, {1, 0, -1}}, {"mps", 1, 0, {1, 0, -1}},

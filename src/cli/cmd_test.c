@@ -39,7 +39,11 @@ static const char test_help[] =
     "                         map as DIR/<run>_<kind>.png (with gnuplot; the series go to\n"
     "                         DIR too unless --series names another directory); gnuplot\n"
     "                         is looked for before anything runs\n"
-    "  -s, --set NAME=VALUE   override a root parameter of the vehicle (repeatable)\n"
+    "  -l, --log PATTERN      also log block outputs matching PATTERN into the series (as\n"
+    "                         for 'alphasim run': 'vehicle/engine/electrical/battery.SOC',\n"
+    "                         'vehicle/transmission/*'; repeatable; needs --series or --plots)\n"
+    "  -s, --set NAME=VALUE   override a root parameter, or INST/.../NAME a subsystem's:\n"
+    "                         a bare number is in the parameter's unit (repeatable)\n"
     "      --data DIR         data directory with fuels.csv and cycles/ (default: $ALPHASIM_DATA,\n"
     "                         else the installed data, else the source tree's)\n"
     "      --max-steps N      refuse a run of more than N steps (default 1e8; doc/security.md)\n"
@@ -164,20 +168,20 @@ int cmd_test(int argc, char **argv) {
       {"set", required_argument, NULL, 's'},   {"data", required_argument, NULL, 5},
       {"plots", required_argument, NULL, 6},   {"help", no_argument, NULL, 'h'},
       {"max-steps", required_argument, NULL, 7}, {"max-log-size", required_argument, NULL, 8},
-      {NULL, 0, NULL, 0}};
+      {"log", required_argument, NULL, 'l'},   {NULL, 0, NULL, 0}};
   int want[PR_NTEST] = {0}, combined = 0, json = 0, audit = 0, any_cycle = 0, rc = CLI_ERROR;
   int series_started = 0, ch;
   const char *fuel_name = "tier2_cert", *series = NULL, *data_opt = NULL, *plots = NULL;
   int vintage = -1; /* -1: the vehicle's (its test_meter's vintage) */
   long max_steps = 0;         /* 0: the runtime's default budgets */
   long long max_log_bytes = 0;
-  cli_strs set = {0};
+  cli_strs set = {0}, logs = {0};
   pr_results *res = NULL;
   char suffix[64];
   pr_opts po = {0};
   optind = 1;
   opterr = 0;
-  while ((ch = getopt_long(argc, argv, ":c:as:h", lo, NULL)) != -1) {
+  while ((ch = getopt_long(argc, argv, ":c:as:l:h", lo, NULL)) != -1) {
     switch (ch) {
       case 'c':
         any_cycle = 1;
@@ -198,6 +202,12 @@ int cmd_test(int argc, char **argv) {
       case 4: series = optarg; break;
       case 's':
         if (cli_strs_add(&set, optarg)) {
+          fprintf(stderr, "alphasim test: out of memory\n");
+          goto out;
+        }
+        break;
+      case 'l':
+        if (cli_strs_add(&logs, optarg)) {
           fprintf(stderr, "alphasim test: out of memory\n");
           goto out;
         }
@@ -260,6 +270,10 @@ int cmd_test(int argc, char **argv) {
     }
   }
   if (plots && !series) series = plots; /* the pictures are drawn from the series */
+  if (logs.n && !series) {
+    cli_usage_error("test", "--log adds signals to the series: give --series DIR (or --plots DIR)");
+    goto out;
+  }
   if (series && !cli_is_dir(series)) {
     fprintf(stderr, "alphasim test: --series %s: not a directory\n", series);
     goto out;
@@ -284,6 +298,8 @@ int cmd_test(int argc, char **argv) {
   po.series_dir = series;
   po.series_suffix = suffix;
   pr_vehicle veh = {vehicle, bk_registry, set.v, set.n};
+  veh.log = logs.v;
+  veh.nlog = logs.n;
   veh.max_steps = max_steps;
   veh.max_log_bytes = max_log_bytes;
   if (series) {
@@ -335,5 +351,6 @@ out:
   if (series_started) series_files(&po, want, 2, NULL);
   free(res);
   cli_strs_free(&set);
+  cli_strs_free(&logs);
   return rc;
 }

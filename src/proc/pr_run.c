@@ -101,6 +101,8 @@ pr_model *pr_model_load(const pr_vehicle *v, const char *cycle_csv, double stop_
   o.text_len = v->text_len;
   o.max_steps = v->max_steps;
   o.max_log_bytes = v->max_log_bytes;
+  o.log = v->log;
+  o.nlog = v->nlog;
   pm->m = bd_model_load(v->path, &o, e);
   if (!pm->m) goto fail;
   const int nb = bd_model_nblocks(pm->m);

@@ -18,6 +18,8 @@ typedef struct pr_vehicle {
   size_t text_len;
   long max_steps;          /* step budget of each run, as bd_opts.max_steps (0: default) */
   long long max_log_bytes; /* size budget of each series CSV, as bd_opts.max_log_bytes */
+  const char *const *log;  /* extra signals logged into the series, as bd_opts.log */
+  int nlog;
 } pr_vehicle;
 
 /* Most extra signals one model records besides the test meter's (pr_model_watch). */

@@ -17,6 +17,7 @@ int main(void) {
   CHECK_NEAR(si("lbf/mph", 1), 4.4482216152605 / 0.44704, 1e-10);
   CHECK_NEAR(si("lbf/mph^2", 1), 4.4482216152605 / (0.44704 * 0.44704), 1e-9);
   CHECK_NEAR(si("rpm", 60), 2 * M_PI, 1e-12);
+  CHECK_NEAR(si("Hz", 1), si("rpm", 60), 1e-12); /* a revolution per second, as rpm counts */
   CHECK_NEAR(si("degC", 20), 293.15, 1e-12);
   CHECK_NEAR(si("degF", 212), 373.15, 1e-10);
   CHECK_NEAR(si("%", 65), 0.65, 1e-15);
