@@ -276,6 +276,7 @@ error_tests = \
 	tests/errors/algebraic_loop.xml \
 	tests/errors/algebraic_loop_port_deps.xml \
 	tests/errors/bad_solver_step.xml \
+	tests/errors/unit_ref_dim.xml \
 	tests/errors/bad_solver_stop.xml \
 	tests/errors/bad_solver_type.xml \
 	tests/errors/bad_unit.xml \
@@ -327,6 +328,7 @@ script_tests += tests/scripts/test_compare.sh
 script_tests += tests/scripts/test_cmd_test.sh
 script_tests += tests/scripts/test_set.sh
 script_tests += tests/scripts/test_logging.sh
+script_tests += tests/scripts/test_check_all.sh
 script_tests += tests/scripts/test_vehicles.sh
 script_tests += tests/scripts/test_map.sh
 script_tests += tests/scripts/test_maps.sh

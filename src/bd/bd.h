@@ -19,6 +19,18 @@ typedef enum bd_solver_kind {
 #define BD_MAX_STEPS_LIMIT 1000000000000L /* the largest budget that may be asked for (1e12) */
 #define BD_MAX_LOG_BYTES (1LL << 30)     /* CSV log size, bytes (1 GiB) */
 
+/* Errors collected past the first (alphasim check): with one in bd_opts.errors the build goes
+ * on after each error it can go on after (a bad block, wire, log, override or open input),
+ * keeping them in file order, at most max; a block or wire that failed is left out of what
+ * follows, so that one mistake is reported once. The load still fails, e holding the first. */
+typedef struct bd_errlist {
+  int max;                  /* most messages kept (set by the caller, > 0) */
+  int n;                    /* messages kept */
+  int more;                 /* 1: there were more than max (or the build stopped at one) */
+  char (*msg)[BD_ERR_MAX];  /* n messages (malloc'd; bd_errlist_free) */
+} bd_errlist;
+void bd_errlist_free(bd_errlist *l);
+
 /* How to load a model. Zero-initialise and fill what you need. */
 typedef struct bd_opts {
   const bd_type *const *registry;  /* NULL-terminated table of block types (required) */
@@ -44,6 +56,7 @@ typedef struct bd_opts {
   long long max_log_bytes;         /* log size budget: a run whose CSV log grows past it
                                       fails, and the partial log is removed (0:
                                       BD_MAX_LOG_BYTES) */
+  bd_errlist *errors;              /* collect every error of the build (NULL: the first) */
   int keep_on_error;               /* return a partial model for drawing when the netlist
                                       was built but does not compile (algebraic loops, open
                                       inputs, width mismatches, bad solver settings);

@@ -125,6 +125,55 @@ typedef struct builder {
   unsigned char set_used[256]; /* path overrides applied (BD_MAX_SETS) */
 } builder;
 
+static int edit_distance(const char *a, const char *b);
+
+/* " (did you mean 'x'?)" into buf for the closest of the n names get(ctx, i) to name (empty
+ * when none is close: within a quarter of its length in edits, one at least, and less than
+ * half of it). */
+static void suggest(const char *name, const char *(*get)(const void *ctx, int i),
+                    const void *ctx, int n, char *buf, size_t size) {
+  const int len = (int)strlen(name);
+  int best = (len / 4 > 1 ? len / 4 : 1) + 1; /* at most a quarter of it, one edit at least */
+  if (best > (len + 1) / 2) best = (len + 1) / 2;
+  const char *hit = NULL;
+  for (int i = 0; i < n; i++) {
+    const char *c = get(ctx, i);
+    if (!c || !strcmp(c, name)) continue;
+    const int d = edit_distance(name, c);
+    if (d < best) best = d, hit = c;
+  }
+  if (hit) snprintf(buf, size, " (did you mean '%s'?)", hit);
+  else if (size) buf[0] = '\0';
+}
+
+static const char *str_at(const void *ctx, int i) { return ((const char *const *)ctx)[i]; }
+
+static const char *type_name_at(const void *ctx, int i) {
+  return ((const bd_type *const *)ctx)[i]->name;
+}
+
+/* After an error the build can go on after: with a list (bd_opts.errors) it is recorded there
+ * and e cleared (1: go on); without one, or with the list full, e stays (0: stop). */
+static int go_on(builder *B, bd_err *e) {
+  bd_errlist *l = B->m->opts.errors;
+  if (!l || !e->set || l->max <= 0) return 0;
+  if (l->n >= l->max) {
+    l->more = 1;
+    return 0;
+  }
+  if (!l->msg && !(l->msg = malloc(sizeof *l->msg * (size_t)l->max))) return 0;
+  memcpy(l->msg[l->n++], e->msg, BD_ERR_MAX);
+  bd_err_clear(e);
+  return 1;
+}
+
+void bd_errlist_free(bd_errlist *l) {
+  if (!l) return;
+  free(l->msg);
+  l->msg = NULL;
+  l->n = 0;
+}
+
 static sentry *scope_find_local(scope *s, const char *name) {
   int i = bd_hash_find(&s->names, name);
   return i < 0 ? NULL : &s->ent[i];
@@ -368,10 +417,21 @@ static int eval_param(scope *sc, bd_block *b, int pi, const bd_nl_param *np,
       if (entry_eval(en, e)) return -1;
       if (en->has_unit && d->unit && strcmp(d->unit, "*")) {
         bd_unit want;
-        if (bd_unit_parse(d->unit, &want) == 0 && !bd_unit_same_dim(&en->u, &want))
-          return bd_err_set(e, file, line,
-                            "%s: parameter '%s' has unit '%s', which does not fit (expects %s)",
-                            what, en->name, en->unit, d->unit);
+        if (bd_unit_parse(d->unit, &want) == 0 && !bd_unit_same_dim(&en->u, &want)) {
+          /* at the line where the unit was written (the end of en's refs) */
+          const sentry *u = en;
+          for (int k = 0; u->ref && k <= BD_PARAM_MAX_DEPTH; k++) {
+            const sentry *nx = scope_find(u->eval, u->ref);
+            if (!nx) break;
+            u = nx;
+          }
+          char used[96];
+          snprintf(used, sizeof used, "%.60s:%d", file ? file : "", line);
+          return bd_err_set(e, u->file, u->line,
+                            "parameter '%s' is in '%s', which does not fit %s of block '%s' "
+                            "(expects %s; used at %s)", u->name, u->unit ? u->unit : "?",
+                            d->name, b->path, d->unit, used);
+        }
       }
       if (bd_vec_copy(&val, &en->num)) return bd_err_set(e, file, line, "out of memory");
     } else {
@@ -457,12 +517,23 @@ static int eval_param(scope *sc, bd_block *b, int pi, const bd_nl_param *np,
 
 typedef struct name_ent {
   const char *name;
-  int kind;   /* 0 block, 1 subsystem, 2 own inport, 3 own outport */
+  int kind;   /* 0 block, 1 subsystem, 2 own inport, 3 own outport, 4 a block that failed
+                 (collecting errors: what refers to it is left out) */
   int idx;    /* block index / first proxy / proxy */
   const bd_nl_diagram *def;
   const char *file;
   int line;
 } name_ent;
+
+/* suggest() over the names of tab of the kinds in mask (bit k: kind k). */
+static void tab_suggest(const name_ent *tab, int n, const char *name, unsigned mask, char *buf,
+                        size_t size) {
+  const char *c[512];
+  int k = 0;
+  for (int i = 0; i < n && k < 512; i++)
+    if (mask & (1u << tab[i].kind)) c[k++] = tab[i].name;
+  suggest(name, str_at, c, k, buf, size);
+}
 
 static int name_cmp(const void *a, const void *b) {
   return strcmp(((const name_ent *)a)->name, ((const name_ent *)b)->name);
@@ -566,8 +637,14 @@ static int new_block(builder *B, scope *sc, const bd_nl_inst *in, const char *pr
                      bd_err *e) {
   bd_model *m = B->m;
   const bd_type *t = bd_registry_find(m->opts.registry, in->type);
-  if (!t) return bd_err_set(e, in->file, in->line, "unknown block type '%s' (see 'alphasim blocks')",
-                            in->type);
+  if (!t) {
+    int n = 0;
+    while (m->opts.registry[n]) n++;
+    char hint[96];
+    suggest(in->type, type_name_at, m->opts.registry, n, hint, sizeof hint);
+    return bd_err_set(e, in->file, in->line, "unknown block type '%s'%s (see 'alphasim blocks')",
+                      in->type, hint);
+  }
   int bi = add_block(B, e);
   if (bi < 0) return -1;
   bd_block *b = &m->blocks[bi];
@@ -611,6 +688,7 @@ static int new_block(builder *B, scope *sc, const bd_nl_inst *in, const char *pr
     return -1;
   }
   bi = b->index; /* b may not move during configure, but be safe */
+  /* one more term than inputs: [n_in].kind 3 marks a wire into the block that named no input */
   B->in_terms[bi] = calloc((size_t)b->n_in + 1, sizeof(term));
   B->in_file[bi] = calloc((size_t)b->n_in + 1, sizeof(char *));
   B->in_line[bi] = calloc((size_t)b->n_in + 1, sizeof(int));
@@ -652,8 +730,16 @@ static int resolve_src(builder *B, const name_ent *tab, int ntab, const char *sp
   const char *port;
   split_ref(spec, nm, sizeof nm, &port);
   const name_ent *ne = name_find(tab, ntab, nm, 3);
-  if (!ne) return bd_err_set(e, file, line, "unknown block '%s' in '%s'", nm, spec);
+  if (!ne) {
+    char hint[96];
+    tab_suggest(tab, ntab, nm, port ? 0x3 : 0x7, hint, sizeof hint); /* sources */
+    return bd_err_set(e, file, line, "unknown block '%s' in '%s'%s", nm, spec, hint);
+  }
   char list[512];
+  if (ne->kind == 4) { /* reported already */
+    *t = (term){3, 0, 0};
+    return 0;
+  }
   if (ne->kind == 0) {
     const bd_block *b = &B->m->blocks[ne->idx];
     if (!port) {
@@ -746,8 +832,13 @@ static int connect_dst(builder *B, const name_ent *tab, int ntab, const char *sp
   const char *port;
   split_ref(spec, nm, sizeof nm, &port);
   const name_ent *ne = name_find(tab, ntab, nm, 2);
-  if (!ne) return bd_err_set(e, file, line, "unknown block '%s' in '%s'", nm, spec);
+  if (!ne) {
+    char hint[96];
+    tab_suggest(tab, ntab, nm, port ? 0x3 : 0xb, hint, sizeof hint); /* destinations */
+    return bd_err_set(e, file, line, "unknown block '%s' in '%s'%s", nm, spec, hint);
+  }
   char list[512];
+  if (ne->kind == 4) return 0; /* reported already */
   if (ne->kind == 0) {
     bd_block *b = &B->m->blocks[ne->idx];
     int pi = -1;
@@ -758,6 +849,7 @@ static int connect_dst(builder *B, const name_ent *tab, int ntab, const char *sp
       pi = b->n_in == 1 ? 0 : nreq == 1 ? req : -1;
       if (pi < 0) {
         port_list(list, sizeof list, b->in, b->n_in);
+        B->in_terms[ne->idx][b->n_in].kind = 3; /* its open inputs follow from this */
         return bd_err_set(e, file, line, "block '%s' has %d inputs; name one of: %s", nm, b->n_in,
                           list);
       }
@@ -766,6 +858,7 @@ static int connect_dst(builder *B, const name_ent *tab, int ntab, const char *sp
         if (!strcmp(b->in[i].name, port)) pi = i;
       if (pi < 0) {
         port_list(list, sizeof list, b->in, b->n_in);
+        B->in_terms[ne->idx][b->n_in].kind = 3; /* its open inputs follow from this */
         return bd_err_set(e, file, line, "block '%s' (%s) has no input port '%s' (inputs: %s)", nm,
                           b->type->name, port, list);
       }
@@ -851,7 +944,11 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
     const bd_nl_inst *in = &d->insts[i];
     if (in->kind == BD_NL_BLOCK) {
       int bi = new_block(B, sc, in, prefix, sub, e);
-      if (bi < 0) goto done;
+      if (bi < 0) {
+        if (!go_on(B, e)) goto done;
+        tab[k++] = (name_ent){in->name, 4, -1, NULL, in->file, in->line};
+        continue;
+      }
       tab[k++] = (name_ent){in->name, 0, bi, NULL, in->file, in->line};
     } else {
       const bd_nl_diagram *def = in->def;
@@ -870,6 +967,7 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
         if (!en) {
           bd_err_set(e, op->file, op->line, "subsystem '%s' (%s) has no parameter '%s'", path,
                      def->file, op->name);
+          if (go_on(B, e)) continue;
           goto done;
         }
         en->value = op->value;
@@ -879,7 +977,7 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
         en->line = op->line;
         en->eval = sc; /* overrides are written in, and evaluated in, the parent */
       }
-      if (apply_path_overrides(B, cs, path, e)) goto done;
+      if (apply_path_overrides(B, cs, path, e) && !go_on(B, e)) goto done;
       int first = B->npx;
       for (int p = 0; p < def->ninports + def->noutports; p++) {
         int pxi = add_proxy(B, e);
@@ -930,12 +1028,15 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
       const name_ent *a = tab[i].line < tab[i - 1].line ? &tab[i] : &tab[i - 1];
       const name_ent *b = a == &tab[i] ? &tab[i - 1] : &tab[i];
       bd_err_set(e, b->file, b->line, "name '%s' already used on line %d", b->name, a->line);
-      goto done;
+      if (!go_on(B, e)) goto done;
     }
   for (int i = 0; i < d->nwires; i++) {
     const bd_nl_wire *w = &d->wires[i];
     term t;
-    if (resolve_src(B, tab, k, w->from, d->file, w->line, &t, e)) goto done;
+    if (resolve_src(B, tab, k, w->from, d->file, w->line, &t, e)) {
+      if (!go_on(B, e)) goto done;
+      continue;
+    }
     const char *p = w->to;
     int ndst = 0;
     while (*p) {
@@ -947,13 +1048,14 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
       size_t l = (size_t)(q - p) < sizeof dst - 1 ? (size_t)(q - p) : sizeof dst - 1;
       memcpy(dst, p, l);
       dst[l] = '\0';
-      if (connect_dst(B, tab, k, dst, t, w->from, d->file, w->line, e)) goto done;
+      if (connect_dst(B, tab, k, dst, t, w->from, d->file, w->line, e) && !go_on(B, e))
+        goto done;
       ndst++;
       p = q;
     }
     if (!ndst) {
       bd_err_set(e, d->file, w->line, "<wire>: empty 'to'");
-      goto done;
+      if (!go_on(B, e)) goto done;
     }
   }
   for (int i = 0; i < d->nlogs; i++) {
@@ -961,8 +1063,11 @@ static int instantiate(builder *B, const bd_nl_diagram *d, scope *sc, const char
     term t;
     const char *dot = strchr(l->signal, '.'), *slash = strchr(l->signal, '/');
     if (slash && (!dot || slash < dot) ? resolve_path_src(B, prefix, l->signal, d->file, l->line, &t, e)
-                                       : resolve_src(B, tab, k, l->signal, d->file, l->line, &t, e))
-      goto done;
+                                       : resolve_src(B, tab, k, l->signal, d->file, l->line, &t, e)) {
+      if (!go_on(B, e)) goto done;
+      continue;
+    }
+    if (t.kind == 3) continue; /* from a block that failed */
     char *name = l->as ? pool_printf(B->pool, "%s%s", prefix, l->as)
                        : pool_printf(B->pool, "%s%s", prefix, l->signal);
     if (!name || add_log(B, t, name, l->unit, d->file, l->line, e)) goto done;
@@ -1169,16 +1274,13 @@ static int edit_distance(const char *a, const char *b) {
   return d[lb];
 }
 
-/* ", did you mean 'x'?" for the entry of s closest to name (empty when none is close). */
+static const char *entry_name_at(const void *ctx, int i) {
+  return ((const scope *)ctx)->ent[i].name;
+}
+
+/* suggest() over the entries of scope s. */
 static void did_you_mean(const scope *s, const char *name, char *buf, size_t n) {
-  int best = 3 + (int)strlen(name) / 4;
-  const char *hit = NULL;
-  for (int i = 0; i < s->nent; i++) {
-    const int d = edit_distance(name, s->ent[i].name);
-    if (d < best) best = d, hit = s->ent[i].name;
-  }
-  if (hit) snprintf(buf, n, " (did you mean '%s'?)", hit);
-  else if (n) buf[0] = '\0';
+  suggest(name, entry_name_at, s, s->nent, buf, n);
 }
 
 /* Override entry en of scope sc with text value (the whole --set argument: spec). A bare
@@ -1224,8 +1326,11 @@ static int apply_overrides(builder *B, scope *root, bd_err *e) {
   for (int i = 0; i < o->nset; i++) {
     const char *s = o->set[i];
     const char *eq = strchr(s, '=');
-    if (!eq || eq == s)
-      return bd_err_set(e, "command line", 0, "--set '%s': expected NAME=VALUE", s);
+    if (!eq || eq == s) {
+      bd_err_set(e, "command line", 0, "--set '%s': expected NAME=VALUE", s);
+      if (go_on(B, e)) continue;
+      return -1;
+    }
     char *name = pool_printf(B->pool, "%.*s", (int)(eq - s), s);
     if (!name) return bd_err_set(e, NULL, 0, "out of memory");
     if (strchr(name, '/')) continue;
@@ -1233,10 +1338,12 @@ static int apply_overrides(builder *B, scope *root, bd_err *e) {
     if (!en) {
       char hint[96];
       did_you_mean(root, name, hint, sizeof hint);
-      return bd_err_set(e, "command line", 0, "--set %s: the diagram has no parameter '%s'%s", s,
-                        name, hint);
+      bd_err_set(e, "command line", 0, "--set %s: the diagram has no parameter '%s'%s", s, name,
+                 hint);
+      if (go_on(B, e)) continue;
+      return -1;
     }
-    if (apply_override(B, root, en, eq + 1, s, e)) return -1;
+    if (apply_override(B, root, en, eq + 1, s, e) && !go_on(B, e)) return -1;
   }
   return 0;
 }
@@ -1254,15 +1361,17 @@ static int apply_path_overrides(builder *B, scope *cs, const char *path, bd_err 
     if (!slash || (size_t)(slash - s) != lp || strncmp(s, path, lp)) continue;
     char *name = pool_printf(B->pool, "%.*s", (int)(eq - slash - 1), slash + 1);
     if (!name) return bd_err_set(e, NULL, 0, "out of memory");
+    B->set_used[i] = 1;
     sentry *en = scope_find_local(cs, name);
     if (!en) {
       char hint[96];
       did_you_mean(cs, name, hint, sizeof hint);
-      return bd_err_set(e, "command line", 0, "--set %s: subsystem '%s' has no parameter '%s'%s",
-                        s, path, name, hint);
+      bd_err_set(e, "command line", 0, "--set %s: subsystem '%s' has no parameter '%s'%s", s,
+                 path, name, hint);
+      if (go_on(B, e)) continue;
+      return -1;
     }
-    if (apply_override(B, cs, en, eq + 1, s, e)) return -1;
-    B->set_used[i] = 1;
+    if (apply_override(B, cs, en, eq + 1, s, e) && !go_on(B, e)) return -1;
   }
   return 0;
 }
@@ -1276,9 +1385,11 @@ static int check_path_overrides(builder *B, bd_err *e) {
     const char *slash = NULL;
     for (const char *q = s; q < eq; q++)
       if (*q == '/') slash = q;
-    if (slash)
-      return bd_err_set(e, "command line", 0, "--set %s: the diagram has no subsystem instance "
-                        "'%.*s'", s, (int)(slash - s), s);
+    if (slash) {
+      bd_err_set(e, "command line", 0, "--set %s: the diagram has no subsystem instance '%.*s'",
+                 s, (int)(slash - s), s);
+      if (!go_on(B, e)) return -1;
+    }
   }
   return 0;
 }
@@ -1332,7 +1443,7 @@ static int add_sink_logs(builder *B, bd_err *e) {
   bd_model *m = B->m;
   for (int bi = 0; bi < m->nblocks; bi++) {
     const bd_block *b = &m->blocks[bi];
-    if (!(b->type->flags & BD_TYPE_LOG) || b->n_in < 1 || b->conn[0].blk < 0) continue;
+    if (!(b->type->flags & BD_TYPE_LOG) || b->n_in < 1 || !b->conn || b->conn[0].blk < 0) continue;
     const char *as = NULL, *unit = NULL;
     for (int p = 0; p < b->type->n_params; p++) {
       const char *nm = b->type->params[p].name, *v = b->prm[p].s;
@@ -1393,6 +1504,7 @@ int bd_build(bd_model *m, bd_err *e) {
   /* resolve connections */
   for (int bi = 0; bi < m->nblocks; bi++) {
     bd_block *b = &m->blocks[bi];
+    if (!B.in_terms[bi]) continue; /* it failed (errors collected) */
     b->conn = calloc((size_t)b->n_in + 1, sizeof(bd_conn));
     if (!b->conn) {
       bd_err_set(e, b->file, b->line, "out of memory");
@@ -1405,14 +1517,20 @@ int bd_build(bd_model *m, bd_err *e) {
       b->conn[i].blk = -1;
       if (t.kind == 0) {
         if (b->in[i].flags & BD_OPTIONAL) continue;
+        /* a wire into it named no input of it: reported, and this follows from it */
+        if (m->opts.errors && B.in_terms[bi][b->n_in].kind == 3) continue;
         bd_err_set(m->opts.keep_on_error ? &B.open : e, b->file, b->line,
                    "block '%s' (%s): input '%s' is not connected", b->path, b->type->name,
                    b->in[i].name);
-        if (m->opts.keep_on_error) continue;
+        if (m->opts.keep_on_error || go_on(&B, e)) continue;
         goto done;
       }
+      if (t.kind == 3) continue; /* from a block that failed */
       term r;
-      if (chase(&B, t, &r, b->conn[i].file, b->conn[i].line, e)) goto done;
+      if (chase(&B, t, &r, b->conn[i].file, b->conn[i].line, e)) {
+        if (go_on(&B, e)) continue;
+        goto done;
+      }
       if (r.kind == 1) {
         b->conn[i].blk = r.a;
         b->conn[i].port = r.b;
@@ -1440,6 +1558,11 @@ int bd_build(bd_model *m, bd_err *e) {
         int urc = bd_unit_parse(un, &L->unit);
         if (urc) {
           unit_error(e, B.logs[i].file, B.logs[i].line, "<log>", un, urc);
+          if (go_on(&B, e)) {
+            free(L->name);
+            m->nlogs--;
+            continue;
+          }
           goto done;
         }
         L->unit_name = strdup(un);
@@ -1452,6 +1575,16 @@ int bd_build(bd_model *m, bd_err *e) {
   }
   rc = 0;
 done:
+  if (m->opts.errors && m->opts.errors->n > 0) { /* errors collected: the first is e's */
+    bd_errlist *el = m->opts.errors;
+    if (e->set) { /* the one it stopped at */
+      if (el->n < el->max) memcpy(el->msg[el->n++], e->msg, BD_ERR_MAX);
+      else el->more = 1;
+    }
+    memcpy(e->msg, el->msg[0], BD_ERR_MAX);
+    e->set = 1;
+    rc = -1;
+  }
   if (B.open.set) { /* keep_on_error: it came first, so it is what fails without the option */
     *e = B.open;
     if (rc == 0) rc = 1; /* complete, but it cannot run */

@@ -16,6 +16,50 @@
 
 /* ---- paths -------------------------------------------------------------------------------- */
 
+/* p with "dir/../" and "./" taken out lexically (a leading ".." stays), into t (as long as p). */
+static void path_tidy(const char *p, char *t) {
+  size_t n = 0;
+  const int abs = p[0] == '/';
+  if (abs) t[n++] = '/';
+  size_t keep = n; /* t[0..keep) cannot be taken back (the root, leading ".."s) */
+  for (const char *c = p; *c;) {
+    while (*c == '/') c++;
+    const size_t l = strcspn(c, "/");
+    if (!l) break;
+    if (l == 1 && c[0] == '.') {
+      c += l;
+      continue;
+    }
+    if (l == 2 && c[0] == '.' && c[1] == '.' && n > keep) {
+      while (n > keep && t[n - 1] != '/') n--; /* drop the last component and its slash */
+      if (n > keep) n--;
+      c += l;
+      continue;
+    }
+    if (n > 0 && t[n - 1] != '/') t[n++] = '/';
+    memcpy(t + n, c, l);
+    n += l;
+    if (l == 2 && c[0] == '.' && c[1] == '.') keep = n;
+    c += l;
+  }
+  if (n == 0) t[n++] = '.';
+  t[n] = '\0';
+}
+
+/* a and b name the same file, or (when it does not exist) the same name in the same directory. */
+static int same_place(const char *a, const char *b) {
+  struct stat s1, s2;
+  if (stat(a, &s1) == 0) return stat(b, &s2) == 0 && s1.st_dev == s2.st_dev && s1.st_ino == s2.st_ino;
+  const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
+  if (!sa || !sb || strcmp(sa, sb)) return 0;
+  char da[4096], db[4096];
+  if ((size_t)(sa - a) >= sizeof da || (size_t)(sb - b) >= sizeof db) return 0;
+  snprintf(da, sizeof da, "%.*s", (int)(sa - a) + (sa == a), a);
+  snprintf(db, sizeof db, "%.*s", (int)(sb - b) + (sb == b), b);
+  return stat(da, &s1) == 0 && stat(db, &s2) == 0 && s1.st_dev == s2.st_dev &&
+         s1.st_ino == s2.st_ino;
+}
+
 char *bd_path_join(const char *base, const char *rel) {
   if (!rel) return NULL;
   if (rel[0] == '/' || !base) return strdup(rel);
@@ -24,10 +68,22 @@ char *bd_path_join(const char *base, const char *rel) {
   size_t dl = (size_t)(slash - base) + 1;
   /* strip leading "./" of rel */
   while (rel[0] == '.' && rel[1] == '/') rel += 2;
-  char *r = malloc(dl + strlen(rel) + 1);
-  if (!r) return NULL;
+  char *r = malloc(dl + strlen(rel) + 1), *t = malloc(dl + strlen(rel) + 2);
+  if (!r || !t) {
+    free(r);
+    free(t);
+    return NULL;
+  }
   memcpy(r, base, dl);
   strcpy(r + dl, rel);
+  /* diagrams/vehicles/../subsystems/x.xml as diagrams/subsystems/x.xml in messages, when that
+   * is the same file (a symbolic link to a directory makes "a/link/.." another place) */
+  path_tidy(r, t);
+  if (strstr(r, "/../") && strcmp(r, t) && same_place(r, t)) {
+    free(r);
+    return t;
+  }
+  free(t);
   return r;
 }
 

@@ -140,6 +140,66 @@ out:
   return rc;
 }
 
+/* Errors `check` reports at once, at most. */
+#define CHECK_MAX_ERRORS 20
+
+/* The file (length *n) and line of a "FILE:LINE: message" (line 0 when it has none). */
+static long msg_place(const char *m, size_t *n) {
+  for (const char *c = strchr(m, ':'); c; c = strchr(c + 1, ':')) {
+    const char *d = c + 1;
+    while (*d >= '0' && *d <= '9') d++;
+    if (d > c + 1 && d[0] == ':' && d[1] == ' ') {
+      *n = (size_t)(c - m);
+      return strtol(c + 1, NULL, 10);
+    }
+  }
+  const char *c = strstr(m, ": ");
+  *n = c ? (size_t)(c - m) : 0;
+  return 0;
+}
+
+/* The collected errors in file order: the files as first reported, each by line (stable). */
+static void sort_errors(bd_errlist *l) {
+  for (int i = 1; i < l->n; i++)
+    for (int j = i; j > 0; j--) {
+      size_t na, nb;
+      const long la = msg_place(l->msg[j - 1], &na), lb = msg_place(l->msg[j], &nb);
+      if (na != nb || strncmp(l->msg[j - 1], l->msg[j], na) || la <= lb) break;
+      char t[BD_ERR_MAX];
+      memcpy(t, l->msg[j], BD_ERR_MAX);
+      memcpy(l->msg[j], l->msg[j - 1], BD_ERR_MAX);
+      memcpy(l->msg[j - 1], t, BD_ERR_MAX);
+    }
+  /* group the files by first appearance: move each message up behind the last of its file */
+  for (int i = 1; i < l->n; i++) {
+    size_t ni;
+    msg_place(l->msg[i], &ni);
+    int k = -1; /* the last earlier message of its file with another file after it */
+    for (int j = i - 1; j >= 0; j--) {
+      size_t nj;
+      msg_place(l->msg[j], &nj);
+      if (nj == ni && !strncmp(l->msg[j], l->msg[i], ni)) {
+        k = j;
+        break;
+      }
+    }
+    if (k < 0 || k == i - 1) continue;
+    char t[BD_ERR_MAX];
+    memcpy(t, l->msg[i], BD_ERR_MAX);
+    memmove(l->msg[k + 2], l->msg[k + 1], (size_t)(i - k - 1) * BD_ERR_MAX);
+    memcpy(l->msg[k + 1], t, BD_ERR_MAX);
+    /* and by line within its file */
+    for (int j = k + 1; j > 0; j--) {
+      size_t na, nb;
+      const long la = msg_place(l->msg[j - 1], &na), lb = msg_place(l->msg[j], &nb);
+      if (na != nb || strncmp(l->msg[j - 1], l->msg[j], na) || la <= lb) break;
+      memcpy(t, l->msg[j], BD_ERR_MAX);
+      memcpy(l->msg[j], l->msg[j - 1], BD_ERR_MAX);
+      memcpy(l->msg[j - 1], t, BD_ERR_MAX);
+    }
+  }
+}
+
 int cmd_check(int argc, char **argv) {
   run_args a;
   int rc = parse("check", argc, argv, &a, 0);
@@ -151,12 +211,25 @@ int cmd_check(int argc, char **argv) {
   bd_err e = {0};
   bd_model *m = NULL;
   bd_nl_set *nl = NULL;
+  /* every error of the build at once, in file order (at most CHECK_MAX_ERRORS) */
+  bd_errlist errs = {CHECK_MAX_ERRORS, 0, 0, NULL};
+  a.o.errors = &errs;
   /* the loader's own checks first (their messages are the most specific), then the schema */
   m = bd_model_load(a.model, &a.o, &e);
   if (!m) {
-    rc = cli_error(&e);
+    if (errs.n > 1) {
+      sort_errors(&errs);
+      for (int i = 0; i < errs.n; i++) fprintf(stderr, "%s\n", errs.msg[i]);
+      fprintf(stderr, "alphasim check: %d errors%s\n", errs.n,
+              errs.more ? " (more may follow once these are fixed)" : "");
+      rc = CLI_ERROR;
+    } else {
+      rc = cli_error(&e);
+    }
+    bd_errlist_free(&errs);
     goto out;
   }
+  bd_errlist_free(&errs);
   nl = bd_nl_load(a.model, &e);
   if (!nl) {
     rc = cli_error(&e);
