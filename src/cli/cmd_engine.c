@@ -18,7 +18,7 @@
 
 static const char engine_help[] =
     "usage: alphasim engine scale MAP.csv --displacement L [--cylinders N] -o OUT.csv [options]\n"
-    "       alphasim engine compare A.csv B.csv [-o OUT.png|svg] [options]\n"
+    "       alphasim engine compare A.csv B.csv [-o OUT.png|svg|pdf] [options]\n"
     "Engine maps resized to another displacement by the paper's engine scaling ('scale'), and\n"
     "the BSFC difference of two maps ('compare'); doc/engine-scaling.md.\n"
     "'alphasim engine scale --help' and 'alphasim engine compare --help' give the options.\n";
@@ -50,20 +50,20 @@ static const char scale_help[] =
     "      --no-knock           leave out the knock adjustment (Eq. 4-7)\n"
     "      --plot FILE          also draw the BSFC change of the adjustments against the\n"
     "                           proportionally resized map, in %, over speed and torque (like\n"
-    "                           the paper's Figure 11), .png or .svg, with gnuplot\n"
+    "                           the paper's Figure 11), .png, .svg or .pdf, with gnuplot\n"
     "      --size WxH           picture size in pixels (default 900x600)\n"
     "  -q, --quiet              print nothing but warnings and errors\n"
     "  -h, --help               this text\n\n"
     "Exit status: 0 written, 2 an error (FILE: message; nothing is written).\n";
 
 static const char compare_help[] =
-    "usage: alphasim engine compare A.csv B.csv [-o OUT.png|svg] [options]\n"
+    "usage: alphasim engine compare A.csv B.csv [-o OUT.png|svg|pdf] [options]\n"
     "The BSFC difference of map A against map B, fuel_A / fuel_B - 1 at equal speed and brake\n"
     "torque, over the speeds both cover and the torques from 0 to the lower of the two WOT\n"
     "curves (120 x 120 samples): mean, RMS, smallest and largest, printed; with -o drawn as a\n"
     "contour map with both WOT curves. E.g. a scaled map against a measured map of an engine\n"
     "of that size (the paper's Table 5 and Figure 10).\n\n"
-    "  -o, --output FILE        the picture, .png or .svg; written atomically, never over an\n"
+    "  -o, --output FILE        the picture, .png, .svg or .pdf; written atomically, never over an\n"
     "                           input\n"
     "      --title TEXT         the title (default: the two file names)\n"
     "      --size WxH           picture size in pixels (default 900x600)\n"

@@ -22,7 +22,7 @@
 
 static const char map_help[] =
     "usage: alphasim map build POINTS.csv -o MAP.csv --displacement L --cylinders N [options]\n"
-    "       alphasim map plot MAP.csv -o OUT.png|svg [--points POINTS.csv] [options]\n"
+    "       alphasim map plot MAP.csv -o OUT.png|svg|pdf [--points POINTS.csv] [options]\n"
     "Engine maps: 'build' fits measured steady-state points and writes the gridded engine data\n"
     "file (doc/vehicle-model.md); 'plot' draws its brake-thermal-efficiency map.\n"
     "'alphasim map build --help' and 'alphasim map plot --help' give the options.\n";
@@ -62,11 +62,11 @@ static const char build_help[] =
     "an error (FILE:LINE: message; no file is written).\n";
 
 static const char plot_help[] =
-    "usage: alphasim map plot MAP.csv -o OUT.png|svg [--points POINTS.csv] [options]\n"
+    "usage: alphasim map plot MAP.csv -o OUT.png|svg|pdf [--points POINTS.csv] [options]\n"
     "Draw the brake-thermal-efficiency map BTE = T w / (fuel LHV) of an engine map: coloured,\n"
     "with contours every 2 % from 10 % up to the peak (marked), the WOT and closed-throttle\n"
     "curves and, with --points, the measured points.\n\n"
-    "  -o, --output FILE        the picture, .png or .svg (required); written atomically,\n"
+    "  -o, --output FILE        the picture, .png, .svg or .pdf (required); written atomically,\n"
     "                           never over an input\n"
     "  -p, --points FILE        measured points to draw (the 'map build' input format)\n"
     "      --title TEXT         the title (default: the map's file name)\n"
@@ -358,7 +358,7 @@ static int map_plot(int argc, char **argv) {
   if (optind >= argc) return cli_usage_error(cmd, "missing MAP.csv");
   const char *mapfile = argv[optind++];
   if (optind < argc) return cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-  if (!out) return cli_usage_error(cmd, "-o OUT.png|svg is required");
+  if (!out) return cli_usage_error(cmd, "-o OUT.png|svg|pdf is required");
   {
     cli_inputs in = {0};
     cli_inputs_add(&in, mapfile);

@@ -1,5 +1,6 @@
 /* cmd_plot.c: `alphasim plot`: pictures of a vehicle run's CSV log (speed trace, gear and
  * lockup, cumulative fuel, engine operating points over the efficiency map) with gnuplot. */
+#include <assert.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -16,11 +17,12 @@
 #define MAX_DOTS 20000 /* operating points drawn at most (evenly decimated beyond) */
 
 static const char plot_help[] =
-    "usage: alphasim plot RESULT.csv -o OUT.png|svg [--kind KIND] [options]\n"
+    "usage: alphasim plot RESULT.csv -o OUT.png|svg|pdf [--kind KIND] [options]\n"
     "Draw a vehicle run's log (the CSV of 'alphasim run': time[s] first, units in the headers).\n\n"
-    "  -o, --output FILE        the picture, .png or .svg (required); written atomically,\n"
+    "  -o, --output FILE        the picture, .png, .svg or .pdf (required); written atomically,\n"
     "                           never over an input\n"
-    "  -k, --kind KIND          speed      vehicle speed and target speed over time (default)\n"
+    "  -k, --kind KIND          speed      vehicle and target speed over time, and the speed\n"
+    "                                      error against the +-2 mph tolerance (default)\n"
     "                           gear       gear and converter lockup over time (lockup if\n"
     "                                      the log has it)\n"
     "                           fuel       cumulative fuel over time\n"
@@ -33,6 +35,8 @@ static const char plot_help[] =
     "      --speed-unit UNIT    speed axis unit (default: that of the speed column)\n"
     "      --lhv MJKG           lower heating value for --kind operating (default: the map's)\n"
     "      --title TEXT         the title (default: the file name and what is drawn)\n"
+    "      --marks T[:LABEL],...  dashed vertical lines at these times (s), labelled: the\n"
+    "                           phases of a test ('0:bag 1,505:bag 2')\n"
     "      --size WxH           picture size in pixels (default 900x600)\n"
     "  -h, --help               this text\n\n"
     "Signals and their default columns (the contract with the vehicle diagrams; units come\n"
@@ -113,6 +117,47 @@ static int signal_col(const bd_csv *c, int s, const char *const *cols, const cha
   return col;
 }
 
+/* --marks T[:LABEL],...: each T a number of seconds, each LABEL without quotes. */
+static int check_marks(const char *s) {
+  while (*s) {
+    char *end;
+    const double t = strtod(s, &end);
+    if (end == s || !isfinite(t))
+      return cli_usage_error("plot", "--marks: '%s' does not start with a time in seconds", s);
+    s = end;
+    if (*s == ':') {
+      const size_t l = strcspn(s + 1, ",");
+      if (memchr(s + 1, '\'', l) || memchr(s + 1, '"', l) || memchr(s + 1, '\\', l))
+        return cli_usage_error("plot", "--marks: a label may not hold quotes or backslashes");
+      s += 1 + l;
+    }
+    if (*s == ',') s++;
+    else if (*s) return cli_usage_error("plot", "--marks: expected ',' at '%s'", s);
+  }
+  return 0;
+}
+
+/* The marks as dashed vertical lines, labelled at the top (labels only when labels). */
+static void draw_marks(pl_plot *p, const char *s, int labels) {
+  int i = 0;
+  while (s && *s) {
+    char *end;
+    const double t = strtod(s, &end);
+    s = end;
+    i++;
+    pl_cmd(p, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lw 1 lc rgb "
+              "'#707070' front\n", i, t, t);
+    if (*s == ':') {
+      const int l = (int)strcspn(s + 1, ",");
+      if (labels)
+        pl_cmd(p, "set label %d '%.*s' at %.9g, graph 0.96 offset 0.4,0 left tc rgb '#505050' "
+                  "front\n", i, l, s + 1, t);
+      s += 1 + l;
+    }
+    if (*s == ',') s++;
+  }
+}
+
 /* Parse "NAME=COL[,NAME=COL...]" into cols (pointers into the copy *keep). */
 static int parse_columns(const char *arg, char **keep, const char **cols) {
   char *s = strdup(arg);
@@ -133,18 +178,48 @@ static int parse_columns(const char *arg, char **keep, const char **cols) {
   return 0;
 }
 
+/* Rows handed to gnuplot for a line at most (a 0.01 s log of an FTP has 137,401; gnuplot's
+ * filled steps draw nothing with that many, and a picture has about a thousand pixels). */
+#define MAX_ROWS 6000
+
+/* How series() writes the rows: lines, evenly decimated to MAX_ROWS; or steps, the rows where
+ * a value changes (exact for piecewise-constant signals such as gear and lockup), column 1
+ * held at its last nonzero value while 0 (a gear through a shift). */
+typedef enum { SER_LINES, SER_STEPS } ser_mode;
+
 /* Write the time series of columns col[0..n-1] (col[0] time), each converted from SI with
- * unit[k] (NULL: SI). */
+ * unit[k] (NULL: SI), from t = 0 on when the log runs past it (a run's pre-roll belongs to no
+ * phase). */
 static int series(pl_plot *p, const bd_csv *c, const int *col, const bd_unit *const *unit, int n,
-                  char *path, size_t pn, bd_err *e) {
+                  ser_mode mode, char *path, size_t pn, bd_err *e) {
   FILE *f = pl_data(p, "series.dat", path, pn, e);
   if (!f) return -1;
-  for (int r = 0; r < c->nrows; r++) {
+  int r0 = 0;
+  if (c->nrows > 0 && bd_csv_at(c, c->nrows - 1, col[0]) > 0)
+    while (r0 < c->nrows - 1 && bd_csv_at(c, r0, col[0]) < 0) r0++;
+  const int rows = c->nrows - r0;
+  const int stride = mode == SER_LINES && rows > MAX_ROWS ? (rows + MAX_ROWS - 1) / MAX_ROWS : 1;
+  double prev[8] = {0}, held = 0;
+  assert(n <= 8);
+  for (int r = r0; r < c->nrows; r++) {
+    double v[8];
     for (int k = 0; k < n; k++) {
-      double v = bd_csv_at(c, r, col[k]);
-      if (unit[k]) v = bd_unit_from_si(unit[k], v);
-      fprintf(f, "%s%.9g", k ? " " : "", v);
+      v[k] = bd_csv_at(c, r, col[k]);
+      if (unit[k]) v[k] = bd_unit_from_si(unit[k], v[k]);
     }
+    if (mode == SER_STEPS && n > 1) {
+      if (v[1] != 0) held = v[1];
+      else v[1] = held;
+    }
+    int put = 1;
+    if (mode == SER_LINES) put = (r - r0) % stride == 0 || r == c->nrows - 1;
+    if (mode == SER_STEPS && r > r0 && r < c->nrows - 1) {
+      put = 0;
+      for (int k = 1; k < n; k++) put |= v[k] != prev[k];
+    }
+    for (int k = 0; k < n; k++) prev[k] = v[k];
+    if (!put) continue;
+    for (int k = 0; k < n; k++) fprintf(f, "%s%.9g", k ? " " : "", v[k]);
     fputc('\n', f);
   }
   const int bad = ferror(f);
@@ -158,8 +233,9 @@ int cmd_plot(int argc, char **argv) {
       {"map", required_argument, NULL, 'm'},    {"columns", required_argument, NULL, 'c'},
       {"speed-unit", required_argument, NULL, 1}, {"lhv", required_argument, NULL, 2},
       {"title", required_argument, NULL, 3},    {"size", required_argument, NULL, 4},
-      {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
-  const char *out = NULL, *mapfile = NULL, *title = NULL, *speed_unit = NULL;
+      {"marks", required_argument, NULL, 5},    {"help", no_argument, NULL, 'h'},
+      {NULL, 0, NULL, 0}};
+  const char *out = NULL, *mapfile = NULL, *title = NULL, *speed_unit = NULL, *marks = NULL;
   const char *cols[S_N] = {NULL};
   cli_strs keep = {0};
   plot_kind kind = K_SPEED;
@@ -203,6 +279,10 @@ int cmd_plot(int argc, char **argv) {
         break;
       }
       case 3: title = optarg; break;
+      case 5:
+        if (check_marks(optarg)) goto out;
+        marks = optarg;
+        break;
       case 4:
         if (cli_size_arg("plot", optarg, &width, &height)) goto out;
         break;
@@ -224,7 +304,7 @@ int cmd_plot(int argc, char **argv) {
     goto out;
   }
   if (!out) {
-    cli_usage_error("plot", "-o OUT.png|svg is required");
+    cli_usage_error("plot", "-o OUT.png|svg|pdf is required");
     goto out;
   }
   if (kind == K_OPERATING && !mapfile) {
@@ -292,7 +372,8 @@ int cmd_plot(int argc, char **argv) {
     if (ctime < 0) goto fail;
     if (!(p = pl_open(out, width, height, &e))) goto fail;
     pl_cmd(p, "set xlabel 'time [s]'\nset grid lc rgb '#c0c0c0' lw 0.5 dt 3\n"
-              "set key top right opaque\nset xtics nomirror out\nset ytics nomirror out\n");
+              "set key top right opaque\nset xtics nomirror out\nset ytics nomirror out\n"
+              "set autoscale xfix\n");
     if (kind == K_SPEED) {
       const int ca = signal_col(c, S_TARGET, cols, kn, 1, &e), cb = signal_col(c, S_SPEED, cols, kn, 1, &e);
       if (ca < 0 || cb < 0) goto fail;
@@ -303,13 +384,28 @@ int cmd_plot(int argc, char **argv) {
         unit_label(c, cb, "m/s", ul, sizeof ul);
       const int cc[3] = {ctime, ca, cb};
       const bd_unit *uu[3] = {NULL, u, u};
-      if (series(p, c, cc, uu, 3, path, sizeof path, &e)) goto fail;
+      if (series(p, c, cc, uu, 3, SER_LINES, path, sizeof path, &e)) goto fail;
+      /* the speed tolerance of the test procedures, 2 mph (40 CFR 86.115-78), in the axis' unit */
+      bd_unit mph;
+      bd_unit_parse("mph", &mph);
+      const double band = u ? bd_unit_from_si(u, bd_unit_to_si(&mph, 2.0)) : bd_unit_to_si(&mph, 2.0);
       if (!title) snprintf(tb, sizeof tb, "%s: vehicle speed", base);
-      pl_cmd(p, "set title %s\nset ylabel 'speed [%s]'\nset yrange [0:*]\n",
-             pl_quoted(title ? title : tb, q, sizeof q), ul);
-      pl_cmd(p, "plot %s using 1:2 with lines lw 3 lc rgb '#b0b0b0' title 'target', \\\n"
-                "  '' using 1:3 with lines lw 1.2 lc rgb '#1f5fa8' title 'vehicle'\n",
-             pl_quoted(path, q, sizeof q));
+      pl_cmd(p, "data = %s\n", pl_quoted(path, q, sizeof q));
+      pl_cmd(p, "set multiplot title %s\nset lmargin 10\nset rmargin 4\n"
+                "set size 1,0.70\nset origin 0,0.28\nunset xlabel\nset format x ''\n",
+             pl_quoted(title ? title : tb, q, sizeof q));
+      draw_marks(p, marks, 1);
+      /* the vehicle under the target, the target on top in a thin dark line */
+      pl_cmd(p, "set ylabel 'speed [%s]'\nset yrange [0:*]\n"
+                "plot data using 1:3 with lines lw 2.2 lc rgb '#1f5fa8' title 'vehicle', \\\n"
+                "  '' using 1:2 with lines lw 0.8 lc rgb '#202020' title 'target'\n", ul);
+      pl_cmd(p, "unset label\nset size 1,0.27\nset origin 0,0.02\nset xlabel 'time [s]'\n"
+                "set format x\nset ylabel 'error [%s]'\nset yrange [%g:%g]\nset ytics %g\n"
+                "set key top right opaque\n"
+                "plot data using 1:($3-$2) with lines lw 1 lc rgb '#1f5fa8' title 'vehicle - "
+                "target', \\\n  %g with lines dt 2 lc rgb '#c0392b' title '+-2 mph', "
+                "%g with lines dt 2 lc rgb '#c0392b' notitle\nunset multiplot\n",
+             ul, -2.5 * band, 2.5 * band, band, band, -band);
     } else if (kind == K_GEAR) {
       const int cg = signal_col(c, S_GEAR, cols, kn, 1, &e);
       if (cg < 0) goto fail;
@@ -317,7 +413,8 @@ int cmd_plot(int argc, char **argv) {
       if (cl == -2) goto fail;
       const int cc[3] = {ctime, cg, cl};
       const bd_unit *uu[3] = {NULL, NULL, NULL};
-      if (series(p, c, cc, uu, cl >= 0 ? 3 : 2, path, sizeof path, &e)) goto fail;
+      /* the gear held through each shift (the log's 0 while the clutches change over) */
+      if (series(p, c, cc, uu, cl >= 0 ? 3 : 2, SER_STEPS, path, sizeof path, &e)) goto fail;
       double gmax = 0;
       for (int r = 0; r < c->nrows; r++) gmax = fmax(gmax, bd_csv_at(c, r, cg));
       if (!title) snprintf(tb, sizeof tb, "%s: gear%s", base, cl >= 0 ? " and lockup" : "");
@@ -328,13 +425,14 @@ int cmd_plot(int argc, char **argv) {
                pl_quoted(title ? title : tb, q, sizeof q));
       else
         pl_cmd(p, "set title %s\n", pl_quoted(title ? title : tb, q, sizeof q));
-      pl_cmd(p, "set ylabel 'gear'\nset yrange [-0.3:%g]\nset ytics 1\n"
+      draw_marks(p, marks, 1);
+      pl_cmd(p, "set ylabel 'gear'\nset yrange [0.5:%g]\nset ytics 1\n"
                 "plot data using 1:2 with steps lw 1.5 lc rgb '#1f5fa8' title 'gear'\n",
              ceil(gmax) + 0.5);
       if (cl >= 0)
-        pl_cmd(p, "set size 1,0.30\nset origin 0,0.02\nset xlabel 'time [s]'\nset format x\n"
-                  "set ylabel 'lockup'\nset yrange [-0.15:1.15]\nset ytics ('open' 0, "
-                  "'locked' 1)\nplot data using 1:3 with fillsteps fs solid 0.35 "
+        pl_cmd(p, "unset label\nset size 1,0.30\nset origin 0,0.02\nset xlabel 'time [s]'\n"
+                  "set format x\nset ylabel 'lockup'\nset yrange [-0.15:1.15]\nset ytics "
+                  "('open' 0, 'locked' 1)\nplot data using 1:3 with fillsteps fs solid 0.35 "
                   "lc rgb '#c0392b' title 'converter lockup'\nunset multiplot\n");
     } else {
       const int cf = signal_col(c, S_FUEL, cols, kn, 1, &e);
@@ -342,11 +440,12 @@ int cmd_plot(int argc, char **argv) {
       unit_label(c, cf, "kg", ul, sizeof ul);
       const int cc[2] = {ctime, cf};
       const bd_unit *uu[2] = {NULL, c->has_unit[cf] ? &c->unit[cf] : NULL};
-      if (series(p, c, cc, uu, 2, path, sizeof path, &e)) goto fail;
+      if (series(p, c, cc, uu, 2, SER_LINES, path, sizeof path, &e)) goto fail;
       double last = bd_unit_from_si(&c->unit[cf], bd_csv_at(c, c->nrows - 1, cf));
       if (!title) snprintf(tb, sizeof tb, "%s: cumulative fuel (%.4g %s at the end)", base, last, ul);
       pl_cmd(p, "set title %s\nset ylabel 'fuel [%s]'\nset key top left opaque\n",
              pl_quoted(title ? title : tb, q, sizeof q), ul);
+      draw_marks(p, marks, 1);
       pl_cmd(p, "plot %s using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'cumulative fuel'\n",
              pl_quoted(path, q, sizeof q));
     }

@@ -135,7 +135,7 @@ static char *engine_map(const char *vehicle, const cli_strs *set) {
 /* --plots: for every run's series DIR/<run>.csv, DIR/<run>_{speed,gear,fuel,operating}.png
  * (operating when the vehicle has an engine block with a map), drawn by `alphasim plot`. */
 static int draw_plots(const pr_opts *o, const int *want, const char *vehicle,
-                      const cli_strs *set, const char *dir) {
+                      const cli_strs *set, const char *dir, const pr_results *res) {
   static const char *const kinds[] = {"speed", "gear", "fuel", "operating"};
   pr_opts final = *o;
   final.series_suffix = "";
@@ -146,12 +146,37 @@ static int draw_plots(const pr_opts *o, const int *want, const char *vehicle,
     for (int k = 0; k < pr_tests[id].nrun && !rc; k++) {
       char *csv = pr_series_path(&final, (pr_test_id)id, k);
       if (!csv) return -1;
+      /* the title: vehicle, test, run and result; the run's phases as marks */
+      const pr_test_def *td = &pr_tests[id];
+      const char *vb = strrchr(vehicle, '/') ? strrchr(vehicle, '/') + 1 : vehicle;
+      const size_t vl = strlen(vb) > 4 && !strcmp(vb + strlen(vb) - 4, ".xml") ? strlen(vb) - 4
+                                                                               : strlen(vb);
+      char title[512], marks[256] = "";
+      const pr_test_result *tr = res ? &res->test[id] : NULL;
+      if (tr && tr->done && id != PR_PERF)
+        snprintf(title, sizeof title, "%.*s: %s%s%s, %.1f g/mi CO2, %.1f mpg", (int)vl, vb,
+                 td->title, td->nrun > 1 ? " run " : "", td->nrun > 1 ? td->run_name[k] : "",
+                 tr->weighted.co2_g_per_mi, tr->weighted.mpg_cfr);
+      else
+        snprintf(title, sizeof title, "%.*s: %s%s%s", (int)vl, vb, td->title,
+                 td->nrun > 1 ? " run " : "", td->nrun > 1 ? td->run_name[k] : "");
+      size_t ml = 0;
+      for (int ph = 0; ph < td->nphase; ph++)
+        for (int sg = 0; sg < td->phase[ph].nseg && td->phase[ph].run == k; sg++)
+          if (ml + 40 < sizeof marks)
+            ml += (size_t)snprintf(marks + ml, sizeof marks - ml, "%s%g:%s", ml ? "," : "",
+                                   td->phase[ph].seg[sg].t0_s, td->phase[ph].name);
+      static const char *const what[] = {"speed", "gear and lockup", "cumulative fuel",
+                                         "engine operating points"};
       for (size_t j = 0; j < sizeof kinds / sizeof kinds[0] && !rc; j++) {
         if (j == 3 && !map) continue;
-        char out[4096];
+        char out[4096], tj[640];
         snprintf(out, sizeof out, "%s/%s_%s.png", dir, pr_tests[id].run_name[k], kinds[j]);
-        char *args[] = {"plot", csv, "-o", out, "--kind", (char *)kinds[j], "--map", map, NULL};
-        if (cmd_plot(j == 3 ? 8 : 6, args) != CLI_OK) rc = -1;
+        snprintf(tj, sizeof tj, "%s (%s)", title, what[j]);
+        /* the operating points have no time axis: the map instead of the marks */
+        char *args[] = {"plot", csv, "-o", out, "--kind", (char *)kinds[j], "--title", tj,
+                        j == 3 ? "--map" : "--marks", j == 3 ? map : marks, NULL};
+        if (cmd_plot(j == 3 || ml ? 10 : 8, args) != CLI_OK) rc = -1;
       }
       free(csv);
     }
@@ -345,7 +370,7 @@ int cmd_test(int argc, char **argv) {
     bd_out_set_notice(stderr);
     if (series_files(&po, want, 1, NULL)) goto out;
   }
-  if (plots && draw_plots(&po, want, vehicle, &set, plots)) goto out;
+  if (plots && draw_plots(&po, want, vehicle, &set, plots, res)) goto out;
   rc = CLI_OK;
 out:
   if (series_started) series_files(&po, want, 2, NULL);

@@ -32,7 +32,7 @@ static const cli_cmd commands[] = {
     {"engine", "scale MAP.csv --displacement L [--cylinders N] -o OUT.csv | compare A.csv B.csv",
      "scale an engine map to another displacement (paper Eq. 1-7), or compare two maps' BSFC",
      cmd_engine},
-    {"plot", "RESULT.csv -o OUT.png|svg [--kind speed|gear|fuel|operating] [--map MAP.csv]",
+    {"plot", "RESULT.csv -o OUT.png|svg|pdf [--kind speed|gear|fuel|operating] [--map MAP.csv]",
      "draw a vehicle run: speed, gear and lockup, fuel, operating points", cmd_plot},
     {"diagnose", "VEHICLE.xml MEASURED.csv [MORE.csv ...] [-o NEW.xml] [--json] [options]",
      "find the residual against measured tests, add the effects that explain it", cmd_diagnose},

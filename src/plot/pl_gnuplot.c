@@ -98,8 +98,10 @@ pl_plot *pl_open(const char *out, int width, int height, bd_err *e) {
     fmt = PL_PNG;
   else if (dot && !strcasecmp(dot, ".svg"))
     fmt = PL_SVG;
+  else if (dot && !strcasecmp(dot, ".pdf"))
+    fmt = PL_PDF;
   else {
-    bd_err_set(e, out, 0, "unknown picture format (the name must end in .png or .svg)");
+    bd_err_set(e, out, 0, "unknown picture format (the name must end in .png, .svg or .pdf)");
     return NULL;
   }
   char gp[4096];
@@ -209,6 +211,9 @@ int pl_run(pl_plot *p, bd_err *e) {
   if (p->fmt == PL_PNG)
     fprintf(f, "set terminal pngcairo size %d,%d font 'DejaVu Sans,10' noenhanced\n", p->width,
             p->height);
+  else if (p->fmt == PL_PDF) /* for reports: the pixel size at 100 per inch */
+    fprintf(f, "set terminal pdfcairo size %gin,%gin font 'DejaVu Sans,9' noenhanced\n",
+            p->width / 100.0, p->height / 100.0);
   else
     fprintf(f, "set terminal svg size %d,%d font 'DejaVu Sans,10' noenhanced background "
             "'white'\n", p->width, p->height);

@@ -11,7 +11,7 @@
 /* The environment variable that overrides the gnuplot executable (GNUPLOT_PATH otherwise). */
 #define PL_GNUPLOT_ENV "ALPHASIM_GNUPLOT"
 
-typedef enum pl_format { PL_PNG, PL_SVG } pl_format;
+typedef enum pl_format { PL_PNG, PL_SVG, PL_PDF } pl_format;
 
 typedef struct pl_plot {
   char *out;        /* the picture's path */
@@ -27,7 +27,7 @@ typedef struct pl_plot {
   FILE *script;     /* writes into body */
 } pl_plot;
 
-/* Start a picture for out (extension .png or .svg, case-insensitive), width x height pixels.
+/* Start a picture for out (extension .png, .svg or .pdf, case-insensitive), width x height pixels.
  * Finds gnuplot (pl_gnuplot_find), makes the temporary directory (removed on signals too,
  * bd_tmp.h). NULL with "OUT: ..." on error. */
 pl_plot *pl_open(const char *out, int width, int height, bd_err *e);

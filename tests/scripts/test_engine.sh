@@ -127,7 +127,7 @@ cmp -s "$mazda" "$tmp/in.csv" && ok || fail "the input was changed"
 bad "picture over the input" "an input of this command" "$tmp/in.csv" --displacement 2 -o "$tmp/o.csv" \
   --plot "$tmp/in.csv"
 bad "picture over the map" "name the same file" "$mazda" --displacement 2 -o "$tmp/o.png" --plot "$tmp/o.png"
-bad "picture format" "must end in .png or .svg" "$mazda" --displacement 2 -o "$tmp/o.csv" --plot "$tmp/o.txt"
+bad "picture format" "must end in .png, .svg or .pdf" "$mazda" --displacement 2 -o "$tmp/o.csv" --plot "$tmp/o.txt"
 bad "unknown option" "unknown option '--frob'" "$mazda" --displacement 2 -o "$tmp/o.csv" --frob
 bad "torque step too fine" "give a larger --torque-step" "$mazda" --displacement 2 -o "$tmp/o.csv" \
   --torque-step 0.0001

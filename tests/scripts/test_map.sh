@@ -166,7 +166,7 @@ expect 0 "plot svg" "$ALPHASIM" map plot "$tmp/map.csv" -o "$tmp/bte.svg" --titl
 grep -q '<svg' "$tmp/bte.svg" && ok || fail "not an SVG"
 has "$tmp/bte.svg" "A25A"
 expect 2 "plot bad extension" "$ALPHASIM" map plot "$tmp/map.csv" -o "$tmp/bte.jpg"
-has "$tmp/err" "bte.jpg: unknown picture format (the name must end in .png or .svg)"
+has "$tmp/err" "bte.jpg: unknown picture format (the name must end in .png, .svg or .pdf)"
 expect 2 "gnuplot missing" env ALPHASIM_GNUPLOT="$tmp/no-gnuplot" "$ALPHASIM" map plot "$tmp/map.csv" -o "$tmp/x.png"
 has "$tmp/err" "x.png: cannot run gnuplot ($tmp/no-gnuplot: No such file or directory); install the Debian package gnuplot-nox"
 [ -e "$tmp/x.png" ] && fail "gnuplot missing: a picture was written"

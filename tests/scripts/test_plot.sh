@@ -68,6 +68,34 @@ cut -d, -f1-4 "$tmp/run.csv" >"$tmp/nolock.csv"
 expect 0 "gear without lockup" "$ALPHASIM" plot "$tmp/nolock.csv" -o "$tmp/g2.png" -k gear
 png "$tmp/g2.png"
 
+# PDF for reports
+expect 0 "pdf" "$ALPHASIM" plot "$tmp/run.csv" -o "$tmp/speed.pdf"
+[ "$(head -c 4 "$tmp/speed.pdf")" = "%PDF" ] && ok || fail "not a PDF"
+# the speed picture: the error against the +-2 mph band below, the phases marked
+expect 0 "marks" "$ALPHASIM" plot "$tmp/run.csv" -o "$tmp/m.svg" --marks '0:bag1,10:bag2'
+has "$tmp/m.svg" "bag2"
+has "$tmp/m.svg" "+-2 mph"
+has "$tmp/m.svg" "vehicle - target"
+# a 0.01 s log of 1500 s from a pre-roll at -5 s, a shift (gear 0) every 50 s and the converter
+# locked in 3rd: the gear held through shifts, the steps exact with few rows, the lines
+# decimated, the axis from 0
+awk 'BEGIN { print "time[s],target[mph],speed[m/s],gear[-],lockup[-],fuel_cum[g]";
+  for (i = -500; i <= 150000; i++) { t = i / 100; g = 1 + int(t / 50) % 3; if (t > 0 && t % 50 < 0.5) g = 0;
+    printf "%.2f,%g,%g,%d,%d,%g\n", t, 20, 8.9, g, (g == 3), t / 10 }
+}' >"$tmp/long.csv"
+expect 0 "long gear" "$ALPHASIM" plot "$tmp/long.csv" -o "$tmp/lg.svg" -k gear
+rows=$(wc -l <"$tmp/series.dat")
+awk 'NR > 1 && $2 == 0 { bad = 1 } END { exit bad }' "$tmp/series.dat" && ok || fail "gear 0 drawn through a shift"
+awk '$3 == 1 { n++ } END { exit !(n >= 5) }' "$tmp/series.dat" && ok || fail "the lockup steps lost: $(head -5 "$tmp/series.dat")"
+[ "$rows" -gt 20 ] && [ "$rows" -lt 200 ] && ok || fail "steps: $rows rows handed to gnuplot"
+awk 'NR == 1 { exit !($1 >= 0) }' "$tmp/series.dat" && ok || fail "the axis starts at $(head -1 "$tmp/series.dat")"
+# the lockup panel filled (gnuplot's SVG writes the colour as rgb(192,  57,  43)): one area
+# per locked stretch, not none as with the 150,000 rows before
+[ "$(grep -c 'rgb(192, *57, *43)' "$tmp/lg.svg")" -ge 10 ] && ok || fail "no lockup fill in the gear picture"
+expect 0 "long speed" "$ALPHASIM" plot "$tmp/long.csv" -o "$tmp/ls.png"
+rows=$(wc -l <"$tmp/series.dat")
+[ "$rows" -le 6001 ] && [ "$rows" -gt 5000 ] && ok || fail "lines: $rows rows handed to gnuplot"
+
 # bad input: exit 2, one line, no picture, nothing left behind
 bad() { # NAME TEXT ARGS...
   name=$1 text=$2
@@ -91,8 +119,10 @@ bad "unknown kind" "--kind 'torque': speed, gear, fuel or operating" "$tmp/run.c
 bad "bad --columns" "--columns: unknown signal 'velocity'" "$tmp/run.csv" -o "$tmp/bad.png" -c velocity=speed
 bad "bad --columns form" "--columns 'speed': give NAME=COLUMN" "$tmp/run.csv" -o "$tmp/bad.png" -c speed
 bad "bad --speed-unit" "--speed-unit 'rpm' is not a unit of speed" "$tmp/run.csv" -o "$tmp/bad.png" --speed-unit rpm
-bad "no -o" "-o OUT.png|svg is required" "$tmp/run.csv"
-bad "bad extension" "bad.pdf: unknown picture format" "$tmp/run.csv" -o "$tmp/bad.pdf"
+bad "no -o" "-o OUT.png|svg|pdf is required" "$tmp/run.csv"
+bad "bad extension" "bad.gif: unknown picture format (the name must end in .png, .svg or .pdf)" "$tmp/run.csv" -o "$tmp/bad.gif"
+bad "bad --marks" "--marks: 'x' does not start with a time in seconds" "$tmp/run.csv" -o "$tmp/bad.png" --marks 5,x
+bad "quoted mark" "--marks: a label may not hold quotes or backslashes" "$tmp/run.csv" -o "$tmp/bad.png" --marks "5:a'b"
 bad "missing file" "no.csv: cannot open data file" "$tmp/no.csv" -o "$tmp/bad.png"
 bad "bad map" "run.csv:1: column 'speed[m/s]' needs a unit of angular speed in its header, as in speed[rpm]" "$tmp/run.csv" -o "$tmp/bad.png" -k operating --map "$tmp/run.csv"
 bad "bad size" "--size '10x10': give WIDTHxHEIGHT in pixels" "$tmp/run.csv" -o "$tmp/bad.png" --size 10x10
