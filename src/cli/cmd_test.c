@@ -14,6 +14,7 @@
 #include "bd_tmp.h"
 #include "blocks.h"
 #include "cli.h"
+#include "config.h"
 #include "pl_gnuplot.h"
 #include "pr_report.h"
 #include "pr_run.h"
@@ -201,6 +202,7 @@ int cmd_test(int argc, char **argv) {
   long max_steps = 0;         /* 0: the runtime's default budgets */
   long long max_log_bytes = 0;
   cli_strs set = {0}, logs = {0};
+  cli_inputs prov_in = {0};
   pr_results *res = NULL;
   char suffix[64];
   pr_opts po = {0};
@@ -316,6 +318,25 @@ int cmd_test(int argc, char **argv) {
     goto out;
   }
   res->vehicle = vehicle;
+  /* provenance: the version, the overrides and every file the results come from */
+  res->prov.version = PACKAGE_VERSION;
+  res->prov.set = (const char *const *)set.v;
+  res->prov.nset = set.n;
+  cli_inputs_add_diagram(&prov_in, vehicle, &set);
+  cli_inputs_add(&prov_in, fuels);
+  for (int id = 0; id < PR_NTEST; id++) {
+    if (!want[id] || !pr_tests[id].cycle_file) continue;
+    char cyc[4096];
+    snprintf(cyc, sizeof cyc, "%s/%s", data, pr_tests[id].cycle_file);
+    int dup = 0;
+    for (int i = 0; i < prov_in.n; i++) dup |= !strcmp(prov_in.v[i], cyc);
+    if (!dup) cli_inputs_add(&prov_in, cyc);
+  }
+  for (int i = 0; i < prov_in.n && res->prov.ninputs < PR_MAX_INPUTS; i++) {
+    int dup = 0; /* a file read twice is listed once */
+    for (int j = 0; j < res->prov.ninputs; j++) dup |= !strcmp(res->prov.input[j], prov_in.v[i]);
+    if (!dup) res->prov.input[res->prov.ninputs++] = prov_in.v[i];
+  }
   snprintf(suffix, sizeof suffix, ".part-%ld", (long)getpid());
   po.data_dir = data;
   po.fuel = &res->fuel;
@@ -377,5 +398,6 @@ out:
   free(res);
   cli_strs_free(&set);
   cli_strs_free(&logs);
+  cli_inputs_free(&prov_in);
   return rc;
 }

@@ -3,6 +3,8 @@
 #include "pr_report.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "pr_run.h"
@@ -313,6 +315,49 @@ static void jaudit(FILE *f, int ind, const pr_audit *a) {
   fprintf(f, "\n%*s}", ind, "");
 }
 
+/* FNV-1a (64 bit) of the file's bytes as 16 hex digits into out (17 bytes): a fingerprint to
+ * tell later whether an input changed, not a cryptographic hash. "" when unreadable. */
+static void file_fnv1a64(const char *path, char *out) {
+  out[0] = '\0';
+  FILE *f = fopen(path, "rb");
+  if (!f) return;
+  uint64_t h = 14695981039346656037ull; /* the FNV offset basis */
+  unsigned char buf[65536];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+    for (size_t i = 0; i < n; i++) h = (h ^ buf[i]) * 1099511628211ull; /* the FNV prime */
+  const int bad = ferror(f);
+  fclose(f);
+  if (!bad) snprintf(out, 17, "%016llx", (unsigned long long)h);
+}
+
+static void json_provenance(FILE *f, const pr_provenance *p, int *first) {
+  jkey(f, 2, first, "alphasim_version");
+  jstr(f, p->version ? p->version : "");
+  jkey(f, 2, first, "overrides");
+  fputc('[', f);
+  for (int i = 0; i < p->nset; i++) {
+    fputs(i ? ", " : "", f);
+    jstr(f, p->set[i]);
+  }
+  fputc(']', f);
+  jkey(f, 2, first, "inputs");
+  fputc('[', f);
+  for (int i = 0; i < p->ninputs; i++) {
+    char h[17];
+    file_fnv1a64(p->input[i], h);
+    fprintf(f, "%s\n    {\"path\": ", i ? "," : "");
+    jstr(f, p->input[i]);
+    fputs(", \"fnv1a64\": ", f);
+    if (h[0])
+      jstr(f, h);
+    else
+      fputs("null", f);
+    fputc('}', f);
+  }
+  fputs(p->ninputs ? "\n  ]" : "]", f);
+}
+
 void pr_report_json(FILE *f, const pr_results *res) {
   int first = 1;
   const pr_fuel *fu = &res->fuel;
@@ -321,6 +366,7 @@ void pr_report_json(FILE *f, const pr_results *res) {
   jstr(f, PR_JSON_FORMAT);
   jkey(f, 2, &first, "vehicle");
   jstr(f, res->vehicle);
+  json_provenance(f, &res->prov, &first);
   jkey(f, 2, &first, "fuel");
   {
     int ff = 1;

@@ -134,8 +134,19 @@ typedef struct pr_test_result {
                                the root parameter soak): no Table 6 adjustment */
 } pr_test_result;
 
+/* Where results came from (the JSON's provenance), filled by the caller. */
+#define PR_MAX_INPUTS 64
+typedef struct pr_provenance {
+  const char *version;              /* alphasim's (PACKAGE_VERSION) */
+  const char *const *set;           /* the --set overrides as given */
+  int nset;
+  int ninputs;
+  const char *input[PR_MAX_INPUTS]; /* the files read: diagrams, data files, fuels, cycles */
+} pr_provenance;
+
 typedef struct pr_results {
   const char *vehicle;      /* the diagram path */
+  pr_provenance prov;
   pr_fuel fuel;
   pr_vintage vintage;
   double cold_bag1, cold_bag2;

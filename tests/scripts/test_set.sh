@@ -36,6 +36,27 @@ nested2=$(co2 --set 'vehicle/transmission/shift_time=0.6*shift_time')
 [ "$nested" = "$nested2" ] && [ "$nested" != "$base" ] && case $nested in error*) false ;; esac \
   && ok "a nested parameter by instance path, with its own value" || fail "nested $nested, $nested2, base $base"
 
+# the JSON says where its results come from: the version, the overrides, every input file with
+# its FNV-1a 64-bit fingerprint (checked here against an independent computation)
+"$ALPHASIM" test "$car" --data "$data" --cycle hwfet --json --set 'etw=4000[lb]' >"$tmp/p.json" 2>"$tmp/err" \
+  || fail "provenance run: $(cat "$tmp/err")"
+python3 - "$tmp/p.json" "$car" <<'PY' && ok "the JSON's provenance: version, overrides, inputs with fingerprints" || fail "provenance: $(head -c 600 "$tmp/p.json")"
+import json, os, sys
+d = json.load(open(sys.argv[1]))
+assert d["alphasim_version"] and d["overrides"] == ["etw=4000[lb]"], d["overrides"]
+paths = [x["path"] for x in d["inputs"]]
+assert len(paths) == len(set(paths)), paths
+def fnv(p):
+    h = 14695981039346656037
+    for b in open(p, "rb").read():
+        h = ((h ^ b) * 1099511628211) % 2**64
+    return "%016x" % h
+for want in ("camry_2018.xml", "transmission_at.xml", "fuels.csv", "hwfet_mph.csv", "A25A-FKS_map.csv"):
+    hit = [x for x in d["inputs"] if x["path"].endswith(want)]
+    assert hit, (want, paths)
+    assert hit[0]["fnv1a64"] == fnv(hit[0]["path"]), hit[0]
+PY
+
 # bad overrides: exit 2, one message naming what is wrong, nothing on stdout
 expect_err() { # WANT ARGS...
   want=$1
