@@ -52,6 +52,8 @@ libalphasim_a_SOURCES = \
 	src/proc/pr_meas.c \
 	src/proc/pr_meas.h \
 	src/proc/pr_report.c \
+	src/proc/pr_json.c \
+	src/proc/pr_json.h \
 	src/proc/pr_report.h \
 	src/proc/pr_run.c \
 	src/proc/pr_run.h \
@@ -356,6 +358,12 @@ TESTS = $(unit_tests) $(error_tests) $(script_tests) $(diagram_tests)
 regen-refs: alphasim$(EXEEXT)
 	@cd $(srcdir) && ALPHASIM=$(abs_builddir)/alphasim$(EXEEXT) \
 	  $(SHELL) tests/scripts/regress.sh --regen $(diagram_tests)
+	@cd $(srcdir) && for v in diagrams/vehicles/*.xml; do \
+	  n=$$(basename "$$v" .xml); \
+	  $(abs_builddir)/alphasim$(EXEEXT) test "$$v" --data data --cycle hwfet --json \
+	    > tests/results/$${n}_hwfet.json.tmp && mv tests/results/$${n}_hwfet.json.tmp \
+	    tests/results/$${n}_hwfet.json && echo "wrote tests/results/$${n}_hwfet.json" || exit 1; \
+	done
 .PHONY: regen-refs
 
 # doc/blocks.md is generated from the block descriptors; tests/scripts/test_docs.sh checks it
@@ -489,6 +497,7 @@ update-diagnosed: alphasim$(EXEEXT)
 .PHONY: validate
 
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
+	tests/results \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
 	tests/validate/validate_engine_scaling.py \
 	tests/validate/validate_diagnosed_camry.sh

@@ -4,17 +4,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "bd_compare.h"
 #include "cli.h"
+#include "pr_json.h"
 
 #define STR_(x) #x
 #define STR(x) STR_(x)
 
 static const char compare_help[] =
     "usage: alphasim compare RESULT.csv REFERENCE.csv [options]\n"
+    "       alphasim compare RESULT.json REFERENCE.json [options]\n"
     "Compare a result log (e.g. from 'alphasim run') with a reference time series, signal by\n"
-    "signal, and print the worst deviation of each.\n\n"
+    "signal, and print the worst deviation of each; or two JSON results (e.g. of 'alphasim\n"
+    "test --json', one kept from before), number by number.\n\n"
     "  -a, --abstol A         default absolute tolerance, in each reference column's unit\n"
     "                         (default " STR(BD_COMPARE_ABSTOL) ")\n"
     "  -r, --reltol R         default relative tolerance (default " STR(BD_COMPARE_RELTOL) ")\n"
@@ -32,6 +36,11 @@ static const char compare_help[] =
     "Tolerance file: one rule a line, 'PATTERN ABSTOL RELTOL' (e.g. 'engine/* 1e-3 1e-4'):\n"
     "PATTERN is a glob on the signal name without its unit, ABSTOL is in the reference column's\n"
     "unit; the last matching line wins, signals no line matches get -a/-r; '#' starts a comment.\n\n"
+    "JSON: every number (and null) of REFERENCE.json is compared with the one at the same path\n"
+    "of RESULT.json ('tests.hwfet.weighted.co2_g_per_mi', 'tests.ftp.phases[0].fuel_g'); the\n"
+    "tolerance patterns and --signals globs match those paths; strings and booleans (names,\n"
+    "the provenance's paths and fingerprints) are not compared; a number missing from the\n"
+    "result fails.\n\n"
     "Exit status: 0 every signal passes, 1 some signal fails, 2 an error (unreadable or bad\n"
     "file, bad option).\n";
 
@@ -41,6 +50,39 @@ static int parse_tol_arg(const char *opt, const char *s, double *v) {
   if (end == s || *end || !isfinite(*v) || *v < 0)
     return cli_usage_error("compare", "%s '%s' is not a finite number >= 0", opt, s);
   return 0;
+}
+
+/* A name ending in .json (any case). */
+static int is_json(const char *path) {
+  const char *dot = strrchr(path, '.');
+  return dot && !strcasecmp(dot, ".json");
+}
+
+/* compare A.json B.json: the reference's leaves (those --signals selects) against the result's. */
+static int compare_json(const char *result, const char *reference, const bd_compare_tol *tol,
+                        const cli_strs *sigs, int quiet) {
+  bd_err e = {0};
+  pr_json *a = pr_json_read(result, &e), *b = a ? pr_json_read(reference, &e) : NULL;
+  int rc;
+  if (!a || !b) {
+    rc = cli_error(&e);
+  } else {
+    if (sigs->n) { /* keep the selected reference leaves */
+      int k = 0;
+      for (int i = 0; i < b->n; i++) {
+        int hit = 0;
+        for (int s = 0; s < sigs->n && !hit; s++) hit = bd_compare_glob(sigs->v[s], b->leaf[i].path);
+        if (hit) b->leaf[k++] = b->leaf[i];
+        else free(b->leaf[i].path);
+      }
+      b->n = k;
+    }
+    const int nfail = pr_json_compare(stdout, a, b, tol, quiet, sigs->n == 0);
+    rc = fflush(stdout) != 0 ? CLI_ERROR : nfail ? CLI_FAIL : CLI_OK;
+  }
+  pr_json_free(a);
+  pr_json_free(b);
+  return rc;
 }
 
 int cmd_compare(int argc, char **argv) {
@@ -96,6 +138,11 @@ int cmd_compare(int argc, char **argv) {
     goto out;
   }
   const char *result = argv[optind], *reference = argv[optind + 1];
+  const int ja = is_json(result), jb = is_json(reference);
+  if (ja != jb) {
+    cli_usage_error("compare", "compare two CSV logs or two JSON results, not one of each");
+    goto out;
+  }
 
   bd_err e = {0};
   tol = bd_compare_tol_new(abstol, reltol);
@@ -108,6 +155,10 @@ int cmd_compare(int argc, char **argv) {
       rc = cli_error(&e);
       goto out;
     }
+  if (ja) {
+    rc = compare_json(result, reference, tol, &sigs, quiet);
+    goto out;
+  }
   bd_compare_opts o = {.tol = tol, .signals = sigs.v, .nsignals = sigs.n};
   c = bd_compare_files(result, reference, &o, &e);
   if (!c) {

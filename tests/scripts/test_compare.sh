@@ -158,5 +158,34 @@ expect 1 "shorter run" "$ALPHASIM" compare "$tmp/decay_short.csv" "$tmp/decay_re
 has "$tmp/out" "FAIL  time [s]: the result covers t=0..1.5, the reference t=0..2: 50 of 201 reference points outside (first at t=1.51)"
 has "$tmp/out" "PASS  x [m]"
 
+# two JSON results, number by number, at their paths
+cat >"$tmp/ref.json" <<'EOF'
+{"format": "alphasim-test/1", "tests": {"hwfet": {"phases": [{"name": "hwfet", "co2_g_per_mi": 158.9}],
+ "weighted": {"co2_g_per_mi": 158.9, "mpg_cfr": 55.9}}}, "combined": null, "flag": true}
+EOF
+sed 's/158.9,/159.2,/' "$tmp/ref.json" >"$tmp/res.json"
+expect 0 "json itself" "$ALPHASIM" compare "$tmp/ref.json" "$tmp/ref.json"
+has "$tmp/out" "PASS: 4 of 4 values within tolerance"
+expect 1 "json moved" "$ALPHASIM" compare "$tmp/res.json" "$tmp/ref.json" -q
+has "$tmp/out" "FAIL    tests.hwfet.weighted.co2_g_per_mi: 159.2 against 158.9"
+has "$tmp/out" "FAIL: 3 of 4 values within tolerance"
+expect 0 "json within a tolerance" "$ALPHASIM" compare "$tmp/res.json" "$tmp/ref.json" -r 0.01
+expect 0 "json --signals" "$ALPHASIM" compare "$tmp/res.json" "$tmp/ref.json" -s 'tests.hwfet.phases*'
+has "$tmp/out" "PASS: 1 of 1 values"
+sed 's/"combined": null, //' "$tmp/ref.json" >"$tmp/less.json"
+expect 1 "json missing" "$ALPHASIM" compare "$tmp/less.json" "$tmp/ref.json"
+has "$tmp/out" "MISSING combined"
+# bad JSON: the file, line and column; too deep; one of each kind
+printf '{"a": [1, 2,\n  , 3]}\n' >"$tmp/bad.json"
+expect 2 "bad json" "$ALPHASIM" compare "$tmp/bad.json" "$tmp/ref.json"
+has "$tmp/err" "bad.json:2: column 3: expected a value at ', 3]}'"
+python3 -c 'print("[" * 70 + "]" * 70)' >"$tmp/deep.json"
+expect 2 "deep json" "$ALPHASIM" compare "$tmp/deep.json" "$tmp/ref.json"
+has "$tmp/err" "nested deeper than 64 levels"
+expect 2 "json and csv" "$ALPHASIM" compare "$tmp/ref.json" "$tmp/decay_ref.csv"
+has "$tmp/err" "compare two CSV logs or two JSON results, not one of each"
+expect 2 "missing json" "$ALPHASIM" compare "$tmp/none.json" "$tmp/ref.json"
+has "$tmp/err" "none.json: cannot open the JSON file"
+
 echo "test_compare.sh: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]

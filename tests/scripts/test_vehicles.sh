@@ -3,7 +3,8 @@
 # energy audit closes (within 0.02 %), the trace is followed (no time outside the tolerance
 # band), the battery ends charge-balanced (net energy change within 1 % of the fuel energy,
 # SAE J1711), CO2 x CFR mpg is the fuel's 8887.2 g/gal, and the Table 4 exemplars order by class
-# (CO2 rising from LPW_LRL to TRUCK, as their power, weight and road load do).
+# (CO2 rising from LPW_LRL to TRUCK, as their power, weight and road load do); and every number
+# of each HWFET JSON result is pinned against tests/results/ with `alphasim compare`.
 : "${ALPHASIM:?}" "${top_srcdir:?}"
 tmp=$(mktemp -d) || exit 99
 trap 'rm -rf "$tmp"' EXIT
@@ -38,6 +39,17 @@ for v in "$top_srcdir"/diagrams/vehicles/*.xml; do
       exit bad
     }' "$tmp/$name.out" || fails=$((fails + 1))
   awk '/^  CO2 \[g\/mi\]/ { print $NF }' "$tmp/$name.out" >"$tmp/$name.co2"
+  # the results pinned: every number of the HWFET JSON against tests/results (make regen-refs
+  # writes them) within 1e-7 relative, 1e-6 absolute
+  ref=$top_srcdir/tests/results/${name}_hwfet.json
+  if [ ! -f "$ref" ]; then
+    fail "$name: no pinned results $ref (make regen-refs)"
+  elif "$ALPHASIM" test "$v" --data "$top_srcdir/data" --cycle hwfet --json >"$tmp/$name.json" 2>"$tmp/err" \
+      && "$ALPHASIM" compare "$tmp/$name.json" "$ref" -q -r 1e-7 -a 1e-6 >"$tmp/$name.cmp" 2>&1; then
+    ok "$name: $(tail -n 1 "$tmp/$name.cmp" | sed "s|$top_srcdir/||")"
+  else
+    fail "$name: results moved from $ref: $(cat "$tmp/err" "$tmp/$name.cmp")"
+  fi
 done
 [ "$n" -ge 7 ] && ok "$n vehicles" || fail "only $n vehicles in diagrams/vehicles"
 prev=0
