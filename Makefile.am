@@ -2,7 +2,7 @@
 ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/bd -I$(srcdir)/src/proc -I$(srcdir)/src/engine -I$(srcdir)/src/plot \
-	-I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
+	-I$(srcdir)/src/fleet -I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE -pthread -Wall -Wextra -Wshadow -Wstrict-prototypes \
 	-Wno-missing-field-initializers \
 	$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS) $(SAN_CFLAGS)
@@ -81,6 +81,11 @@ libalphasim_a_SOURCES = \
 	src/plot/pl_map.h \
 	src/plot/pl_diff.c \
 	src/plot/pl_diff.h
+# fleet rules (src/fleet, prefix fl_): one line per file
+libalphasim_a_SOURCES += src/fleet/fl.h
+libalphasim_a_SOURCES += src/fleet/fl_trans.c
+libalphasim_a_SOURCES += src/fleet/fl_fd.c
+libalphasim_a_SOURCES += src/fleet/fl_roadload.c
 # block library: one line per file (merge-friendly)
 libalphasim_a_SOURCES += blocks/blocks.h
 libalphasim_a_SOURCES += blocks/core/abs.c
@@ -236,6 +241,7 @@ unit_tests += tests/unit/test_effects
 unit_tests += tests/unit/test_effect_table
 unit_tests += tests/unit/test_ports
 unit_tests += tests/unit/test_nan_check
+unit_tests += tests/unit/test_fleet
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -269,6 +275,7 @@ tests_unit_test_dot_SOURCES = tests/unit/test_dot.c tests/unit/testlib.h tests/u
 tests_unit_test_effects_SOURCES = tests/unit/test_effects.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit/testlib.h
 tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
+tests_unit_test_fleet_SOURCES = tests/unit/test_fleet.c tests/unit/testlib.h
 tests_unit_test_nan_check_SOURCES = tests/unit/test_nan_check.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)

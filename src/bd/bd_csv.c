@@ -22,6 +22,9 @@ void bd_csv_free(bd_csv *c) {
   free(c->data);
   free(c->line);
   free(c->bad);
+  if (c->text)
+    for (long i = 0; i < (long)c->nrows * c->ncols; i++) free(c->text[i]);
+  free(c->text);
   free(c->file);
   free(c);
 }
@@ -106,7 +109,7 @@ static char *read_all(const char *path, long *len, bd_err *e) {
   return buf;
 }
 
-bd_csv *bd_csv_read(const char *path, bd_err *e) {
+static bd_csv *csv_read(const char *path, int keep_text, bd_err *e) {
   long len = 0;
   char *buf = read_all(path, &len, e);
   if (!buf) return NULL;
@@ -180,6 +183,11 @@ bd_csv *bd_csv_read(const char *path, bd_err *e) {
       int *nl = realloc(c->line, sizeof(int) * (size_t)nc);
       if (!nl) goto oom;
       c->line = nl;
+      if (keep_text) {
+        char **nt = realloc(c->text, sizeof(char *) * (size_t)nc * (size_t)c->ncols);
+        if (!nt) goto oom;
+        c->text = nt;
+      }
       rcap = nc;
     }
     double *row = c->data + (long)c->nrows * c->ncols;
@@ -206,6 +214,15 @@ bd_csv *bd_csv_read(const char *path, bd_err *e) {
       }
       row[i] = v;
     }
+    if (keep_text) {
+      char **t = c->text + (long)c->nrows * c->ncols;
+      for (int i = 0; i < nf; i++) t[i] = NULL;
+      c->line[c->nrows++] = lineno; /* counted first: bd_csv_free frees a partial row */
+      for (int i = 0; i < nf; i++)
+        if (!(t[i] = strdup(f[i]))) goto oom;
+      p = next;
+      continue;
+    }
     c->line[c->nrows++] = lineno;
     p = next;
   }
@@ -228,6 +245,10 @@ fail:
   bd_csv_free(c);
   return NULL;
 }
+
+bd_csv *bd_csv_read(const char *path, bd_err *e) { return csv_read(path, 0, e); }
+
+bd_csv *bd_csv_read_text(const char *path, bd_err *e) { return csv_read(path, 1, e); }
 
 void bd_csv_columns_str(const bd_csv *c, char *buf, size_t n) {
   assert(n >= BD_CSV_LIST_MAX + 8);

@@ -30,6 +30,7 @@ typedef struct bd_csv {
   double *data;        /* nrows * ncols, row-major, converted to SI */
   int *line;           /* file line of each data row */
   bd_csv_bad *bad;     /* per column */
+  char **text;         /* bd_csv_read_text only: nrows * ncols raw cells (unquoted), else NULL */
 } bd_csv;
 
 /* Read path. Lines starting with '#' and blank lines are skipped; a UTF-8 BOM and CRLF are
@@ -38,6 +39,9 @@ typedef struct bd_csv {
  * Non-numeric cells are only an error when a numeric column is requested (bd_csv_column).
  * Messages quote a cell of the file cut to BD_ERR_QUOTE bytes, never a whole line. */
 bd_csv *bd_csv_read(const char *path, bd_err *e);
+/* bd_csv_read that also keeps every cell's text (c->text, bd_csv_text), for tables with
+ * text columns such as names and codes. */
+bd_csv *bd_csv_read_text(const char *path, bd_err *e);
 void bd_csv_free(bd_csv *c);
 
 /* "a, b, c": the column headers for a message, each cut by bd_err_quote, the whole at most
@@ -56,6 +60,11 @@ int bd_csv_check_numeric(const bd_csv *c, int col, bd_err *e);
 
 /* Check column col is strictly increasing; -1 with the row of the first violation. */
 int bd_csv_check_increasing(const bd_csv *c, int col, bd_err *e);
+
+/* The raw text of a cell of a table read by bd_csv_read_text. */
+static inline const char *bd_csv_text(const bd_csv *c, int row, int col) {
+  return c->text[(long)row * c->ncols + col];
+}
 
 static inline double bd_csv_at(const bd_csv *c, int row, int col) {
   return c->data[(long)row * c->ncols + col];
