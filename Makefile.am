@@ -187,6 +187,7 @@ alphasim_SOURCES += src/cli/cmd_plot.c
 alphasim_SOURCES += src/cli/cmd_diagnose.c
 alphasim_SOURCES += src/cli/cmd_synth.c
 alphasim_SOURCES += src/cli/cmd_engine.c
+alphasim_SOURCES += src/cli/cmd_fleet.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \

@@ -38,6 +38,9 @@ static const cli_cmd commands[] = {
      "find the residual against measured tests, add the effects that explain it", cmd_diagnose},
     {"synth", "VEHICLE.xml --cycle NAME --effect NAME [--param K=V]... -o MEASURED.csv",
      "write a synthetic measured test: the model plus effects it does not declare", cmd_synth},
+    {"fleet", "final-drive [ROWS.csv] [--plot OUT.png] | trans ... | roadload ...",
+     "the paper's fleet rules: final drive fit, transmission scaling, roadload packages",
+     cmd_fleet},
     {NULL, NULL, NULL, NULL},
 };
 

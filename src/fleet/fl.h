@@ -85,7 +85,7 @@ typedef struct fl_nv_row {
   int line;        /* file line */
   double disp_L;   /* engine displacement, L */
   double nv;       /* N/V, engine rpm per mph in top gear */
-  double axle;     /* axle ratio (0 when the file has no axle_ratio column) */
+  double axle;     /* axle ratio (0: not reported, or no axle_ratio column) */
   double rpm60;    /* engine speed at 60 mph in top gear: 60 x N/V, rpm */
   int manual;      /* trans_type_code M (manual); 0 without that column */
   int hybrid;      /* hybrid_suspect_reasons not empty; 0 without that column */
@@ -96,13 +96,16 @@ typedef struct fl_nv_set {
   char *file;      /* path as given */
   int n;           /* rows */
   fl_nv_row *row;  /* n rows */
+  int nskipped;    /* rows left out because their N/V is 0 (not reported) */
+  int skipped_line; /* file line of the first of them */
 } fl_nv_set;
 
 /* Read the rows of a test-car-list CSV: columns displacement_L and n_v_ratio required;
  * axle_ratio, trans_type_code, drive_code and hybrid_suspect_reasons used when present; others
- * ignored. A missing required column: "FILE:LINE: missing column ..." (the header's line); a
- * non-numeric or non-positive value, an unknown drive code: "FILE:ROW: column N (NAME): ...";
- * NULL then. */
+ * ignored. A row whose N/V is 0 (the list's "not reported") is left out and counted; an axle
+ * ratio of 0 reads as not reported. A missing required column: "FILE:LINE: missing column ..."
+ * (the header's line); a non-numeric or negative value (a displacement of 0 too), an unknown
+ * drive code: "FILE:ROW: column N (NAME): ..."; NULL then. */
 fl_nv_set *fl_nv_read(const char *path, bd_err *e);
 void fl_nv_free(fl_nv_set *s); /* NULL allowed */
 
@@ -111,6 +114,9 @@ enum {
   FL_SEL_NO_HYBRID = 1, /* leave out hybrid-suspect rows */
   FL_SEL_NO_MANUAL = 2, /* leave out manual transmissions */
   FL_SEL_ONLY_MANUAL = 4, /* only manual transmissions */
+  FL_SEL_ONLY_FWD = 8,    /* only drive code F */
+  FL_SEL_ONLY_RWD = 16,   /* only drive code R */
+  FL_SEL_ONLY_AWD = 32,   /* only drive codes A and 4 */
   FL_SEL_DEFAULT = FL_SEL_NO_HYBRID | FL_SEL_NO_MANUAL
 };
 /* 1 if row r is selected by sel. */

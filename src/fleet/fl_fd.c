@@ -18,12 +18,14 @@ void fl_nv_free(fl_nv_set *s) {
   free(s);
 }
 
-/* value of row r, column col, > 0, else an error naming the row and column */
-static int positive(const bd_csv *c, int r, int col, double *v, bd_err *e) {
+/* value of row r, column col, > 0 (>= 0 when zero_ok), else an error naming the row and
+ * column */
+static int positive(const bd_csv *c, int r, int col, int zero_ok, double *v, bd_err *e) {
   *v = bd_csv_at(c, r, col);
-  if (!(*v > 0))
-    return bd_err_set(e, c->file, c->line[r], "column %d (%s): must be > 0, got '%s'", col + 1,
-                      BD_QUOTE(c->header[col]), BD_QUOTE(bd_csv_text(c, r, col)));
+  if (!(*v > 0) && !(zero_ok && *v == 0))
+    return bd_err_set(e, c->file, c->line[r], "column %d (%s): must be %s, got '%s'", col + 1,
+                      BD_QUOTE(c->header[col]), zero_ok ? ">= 0" : "> 0",
+                      BD_QUOTE(bd_csv_text(c, r, col)));
   return 0;
 }
 
@@ -62,13 +64,17 @@ fl_nv_set *fl_nv_read(const char *path, bd_err *e) {
     goto fail;
   }
   for (int r = 0; r < c->nrows; r++) {
-    fl_nv_row *w = &s->row[r];
+    fl_nv_row *w = &s->row[s->n];
     w->line = c->line[r];
     double d;
-    if (positive(c, r, cd, &d, e) || positive(c, r, cn, &w->nv, e)) goto fail;
+    if (positive(c, r, cd, 0, &d, e) || positive(c, r, cn, 1, &w->nv, e)) goto fail;
+    if (w->nv == 0) { /* the list's 0: N/V not reported */
+      if (!s->nskipped++) s->skipped_line = w->line;
+      continue;
+    }
     w->disp_L = c->has_unit[cd] ? bd_unit_from_si(&litre, d) : d;
     w->rpm60 = 60.0 * w->nv; /* N/V [rpm/mph] x 60 mph */
-    if (ca >= 0 && positive(c, r, ca, &w->axle, e)) goto fail;
+    if (ca >= 0 && positive(c, r, ca, 1, &w->axle, e)) goto fail;
     w->manual = ct >= 0 && strcmp(bd_csv_text(c, r, ct), "M") == 0;
     w->hybrid = ch >= 0 && bd_csv_text(c, r, ch)[0] != '\0';
     w->drive = -1;
@@ -96,6 +102,9 @@ int fl_nv_selected(const fl_nv_row *r, unsigned sel) {
   if ((sel & FL_SEL_NO_HYBRID) && r->hybrid) return 0;
   if ((sel & FL_SEL_NO_MANUAL) && r->manual) return 0;
   if ((sel & FL_SEL_ONLY_MANUAL) && !r->manual) return 0;
+  if ((sel & FL_SEL_ONLY_FWD) && r->drive != FL_FWD) return 0;
+  if ((sel & FL_SEL_ONLY_RWD) && r->drive != FL_RWD) return 0;
+  if ((sel & FL_SEL_ONLY_AWD) && r->drive != FL_AWD) return 0;
   return 1;
 }
 

@@ -98,7 +98,8 @@ static void test_final_drive(void) {
              "c,4.0,26.40186152773388,3.0,CVT,4,\n"
              "\"d, quoted\",3.0,27.840271889992785,3.1,AMS,A,\n"
              "m,2.0,40,4.1,M,F,\n"
-             "h,2.0,20,3.0,CVT,F,model_name\n");
+             "h,2.0,20,3.0,CVT,F,model_name\n"
+             "z,3.6,0,0,SA,F,\n");
   bd_err e = {0};
   fl_nv_set *s = fl_nv_read(path, &e);
   CHECK(s != NULL);
@@ -107,6 +108,7 @@ static void test_final_drive(void) {
     return;
   }
   CHECK(s->n == 6);
+  CHECK(s->nskipped == 1 && s->skipped_line == 8); /* N/V 0: not reported */
   CHECK(s->row[0].line == 2 && s->row[5].line == 7);
   CHECK_NEAR(s->row[0].disp_L, 1.0, 1e-12); /* the L of the header, back from SI */
   CHECK_NEAR(s->row[0].rpm60, 2000, 1e-9);  /* 60 x N/V */
@@ -124,6 +126,8 @@ static void test_final_drive(void) {
   CHECK_NEAR(fl_fd_target_rpm(&fit, 2.0, FL_FUTURE), 2000 - 300 * log(2.0) - 250, 1e-8);
   /* all rows (the manual and hybrid pull the curve) and the manual only */
   CHECK(fl_fd_fit_rows(s, 0, &fit, &e) == 0 && fit.n == 6 && fit.rms > 1);
+  CHECK(fl_fd_fit_rows(s, FL_SEL_DEFAULT | FL_SEL_ONLY_AWD, &fit, &e) == -1); /* 2 rows */
+  bd_err_clear(&e);
   CHECK(fl_fd_fit_rows(s, FL_SEL_ONLY_MANUAL, &fit, &e) == -1); /* one row: too few */
   CHECK_HAS(e.msg, "1 rows selected, at least 3");
   CHECK_HAS(e.msg, path);
@@ -164,6 +168,8 @@ static void test_read_errors(void) {
   CHECK_HAS(m, ":3: column 2 (n_v_ratio): empty cell");
   m = read_err("displacement_L,n_v_ratio\n2.0,25\n-2.5,24\n");
   CHECK_HAS(m, ":3: column 1 (displacement_L): must be > 0, got '-2.5'");
+  m = read_err("displacement_L,n_v_ratio\n2.0,25\n2.5,-24\n");
+  CHECK_HAS(m, ":3: column 2 (n_v_ratio): must be >= 0, got '-24'");
   m = read_err("displacement_L,n_v_ratio,drive_code\n2.0,25,F\n2.5,24,Q\n");
   CHECK_HAS(m, ":3: column 3 (drive_code): unknown drive code 'Q'");
   m = read_err("displacement_L,n_v_ratio,axle_ratio\n2.0,25,x3\n");
