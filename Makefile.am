@@ -347,6 +347,7 @@ script_tests += tests/scripts/test_diagnosed_camry.sh
 script_tests += tests/scripts/test_private_data.sh
 script_tests += tests/scripts/test_limits.sh
 script_tests += tests/scripts/test_output_safety.sh
+script_tests += tests/scripts/test_fleet.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
@@ -462,9 +463,11 @@ bench-callgrind: bench/bench_runtime$(EXEEXT) bench/diagram.xml
 # The vehicle issue's measured floors on the default vehicle: energy conservation on UDDS,
 # HWFET and US06, step convergence, CO2 x CFR mpg, and fuel against the measured Argonne
 # tests; writes validate/report.md and validate/camry_fuel_rate.png, exits 1 on a missed floor.
+# The fleet issue's Table 7 roadload floor on the six exemplars (doc/fleet.md):
+# validate/fleet_roadload.md.
 EXTRA_PROGRAMS += tests/validate/validate_vehicle
 tests_validate_validate_vehicle_SOURCES = tests/validate/validate_vehicle.c
-CLEANFILES += validate/report.md validate/camry_fuel_rate.png
+CLEANFILES += validate/report.md validate/camry_fuel_rate.png validate/fleet_roadload.md
 validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	@$(MKDIR_P) validate; st=0; \
 	tests/validate/validate_vehicle --vehicle $(srcdir)/diagrams/vehicles/camry_2018.xml \
@@ -476,6 +479,8 @@ validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	  $(srcdir)/diagrams/vehicles/camry_2018.xml $(srcdir)/data validate/synthetic || st=1; \
 	python3 $(srcdir)/tests/validate/validate_engine_scaling.py ./alphasim$(EXEEXT) \
 	  $(abs_top_srcdir) validate/engine_scaling || st=1; \
+	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
+	  ./alphasim$(EXEEXT) $(srcdir) validate || st=1; \
 	exit $$st
 
 # The engine-scaling comparison alone (doc/engine-scaling.md): validate/engine_scaling/report.md
@@ -499,7 +504,7 @@ update-diagnosed: alphasim$(EXEEXT)
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
 	tests/validate/validate_engine_scaling.py \
-	tests/validate/validate_diagnosed_camry.sh
+	tests/validate/validate_diagnosed_camry.sh tests/validate/validate_fleet_roadload.py
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a
 # VPATH build.
