@@ -113,6 +113,21 @@ int main(void) {
                      ", c2_012345678901234567890123456789, ...)");
     bd_csv_free(c);
   }
+  /* bd_csv_read_text keeps each cell's text (unquoted) beside the numbers */
+  write_file("name,code,x_mph\n\"a, \"\"b\"\"\",M,1\nc,,2.5\n");
+  bd_err_clear(&e);
+  c = bd_csv_read_text(path, &e);
+  CHECK(c != NULL);
+  if (c) {
+    CHECK(!strcmp(bd_csv_text(c, 0, 0), "a, \"b\""));
+    CHECK(!strcmp(bd_csv_text(c, 0, 1), "M") && !strcmp(bd_csv_text(c, 1, 1), ""));
+    CHECK(!strcmp(bd_csv_text(c, 1, 2), "2.5"));
+    CHECK_NEAR(bd_csv_at(c, 1, 2), 2.5 * 0.44704, 1e-12); /* the numbers as before */
+    bd_csv_free(c);
+  }
+  c = bd_csv_read(path, &e);
+  CHECK(c && c->text == NULL); /* only on request */
+  bd_csv_free(c);
   unlink(path);
   bd_err_clear(&e);
   CHECK(bd_csv_read("/nonexistent/file.csv", &e) == NULL);
