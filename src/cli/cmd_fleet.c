@@ -1,4 +1,4 @@
-/* cmd_fleet.c: `alphasim fleet`: the paper's fleet rules from the command line (final drive fit and picture, transmission scaling, roadload packages). */
+/* cmd_fleet.c: `alphasim fleet`: final-drive fit and picture, transmission scaling, roadload. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>

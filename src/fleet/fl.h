@@ -1,4 +1,4 @@
-/* fl.h: the ALPHA paper's fleet rules: transmission scaling, converter K-factor, driveline layout, final drive from a target engine speed at 60 mph, roadload packages. */
+/* fl.h: the ALPHA paper's fleet rules: transmission, converter, final drive, roadload packages. */
 #ifndef FL_H
 #define FL_H
 

@@ -1,4 +1,4 @@
-/* fl_fd.c: final drive rule: test-car-list N/V rows, the fitted target engine speed at 60 mph against displacement (GSL least squares) and the axle ratio for a target (paper, "Final Drive Ratio"). */
+/* fl_fd.c: final drive rule: N/V rows, target rpm at 60 mph fit (GSL), axle ratio for a target. */
 #include <assert.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* fl_roadload.c: roadload packages: mass reduction of static, test and dynamic mass, aero by Eq. 8, rolling resistance by Eq. 9 (paper, "Roadloads for Future Vehicles"). */
+/* fl_roadload.c: roadload packages: mass reduction, aero (Eq. 8), rolling resistance (Eq. 9). */
 #include <assert.h>
 #include <math.h>
 #include <stddef.h>

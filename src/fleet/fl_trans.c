@@ -1,4 +1,4 @@
-/* fl_trans.c: transmission scaling by rated torque, converter stall K-factor and torque ratio, driveline layout (paper, "Transmission Scaling", "Torque Converter K Factor", "Transmissions & Final Drive"). */
+/* fl_trans.c: transmission scaling, converter stall K-factor and torque ratio, driveline layout. */
 #include <assert.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,5 +1,6 @@
 #!/bin/sh
-# test_fleet.sh: `alphasim fleet`: the final-drive fit on the shipped rows and a synthetic line, the roadload and transmission rules' printed values, one bad input per error class (exit 2, "FILE:ROW: column ..."), the picture.
+# test_fleet.sh: `alphasim fleet`: the fit on the shipped and synthetic rows, the rules' values,
+# one bad input per error class (exit 2, "FILE:ROW: column ..."), the picture.
 set -u
 : "${ALPHASIM:?}" "${top_srcdir:?}"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/test_fleet.XXXXXX") || exit 99

@@ -1,4 +1,4 @@
-/* test_fleet.c: the fleet rules (src/fleet): transmission scaling, K-factor, driveline layout, final drive fit and axle ratio, roadload Eq. 8/9, and one bad-input case per error class. */
+/* test_fleet.c: the fleet rules (src/fleet) against hand values; one bad input per error class. */
 #include <math.h>
 #include <unistd.h>
 

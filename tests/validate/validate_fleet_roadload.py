@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# validate_fleet_roadload.py: the Table 7 roadload floor: the six exemplars with MR 10 %, AR 20 %, RR 20 % (alphasim fleet roadload) against the paper's packages 4 -> 5.
+# validate_fleet_roadload.py: the Table 7 roadload floor (MR 10, AR 20, RR 20) on the exemplars.
 """Usage: validate_fleet_roadload.py ALPHASIM SRCDIR OUTDIR
 
 For each diagrams/vehicles/exemplar_*.xml: run `alphasim test VEH -c combined --json` as is
