@@ -489,6 +489,13 @@ validate-engine-scaling: alphasim$(EXEEXT)
 	  $(abs_top_srcdir) validate/engine_scaling
 .PHONY: validate-engine-scaling
 
+# The fleet roadload floor alone (doc/fleet.md): validate/fleet_roadload.md
+validate-fleet: alphasim$(EXEEXT)
+	@$(MKDIR_P) validate
+	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
+	  ./alphasim$(EXEEXT) $(srcdir) validate
+.PHONY: validate-fleet
+
 # The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
 # (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
 # regenerates it and compares with the committed file (doc/validation.md).

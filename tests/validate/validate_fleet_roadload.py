@@ -77,6 +77,20 @@ def combined(alphasim, veh, sets):
     return d["combined"]["co2_g_per_mi"], worst
 
 
+def converter_sets(alphasim, key):
+    """The converter of the class by the paper's rule (alphasim fleet trans): stall K-factor at
+    1.15 x the engine's maximum torque and the stall torque ratio, truck or car, set in the
+    transmission subsystem (whose own k_stall is the car rule for every vehicle)."""
+    kind = "truck" if key == "truck" else "car"
+    out = dict(l.split("=", 1) for l in
+               run([alphasim, "fleet", "trans", "--engine-torque", "1", "--base-torque", "1",
+                    "--kind", kind]).split())
+    rated = float(out["rated_torque"].split("[")[0])  # per N*m of engine torque: 1.15
+    stall = float(out["stall_speed"].split("[")[0])
+    return [f"vehicle/transmission/k_stall={stall!r} / sqrt({rated!r} * engine_max_torque)",
+            f"vehicle/transmission/tr_stall={out['tr_stall']}"]
+
+
 def perf_sum(alphasim, veh, sets):
     cmd = [alphasim, "test", veh, "-c", "perf", "--json"]
     for s in sets:
@@ -143,20 +157,21 @@ def main():
         veh = os.path.join(src, "diagrams", "vehicles", f"exemplar_{key}.xml")
         prm = root_params(veh)
         eng = Engine(prm, c1)
-        sets = package_sets(alphasim, prm, mr, ar, rr)
-        base, tol0 = combined(alphasim, veh, [])
+        conv = converter_sets(alphasim, key)
+        sets = conv + package_sets(alphasim, prm, mr, ar, rr)
+        base, tol0 = combined(alphasim, veh, conv)
         # the powertrain held
         fixed, tol1 = combined(alphasim, veh, sets)
         alone = []
         for one in ((mr, 0, 0), (0, ar, 0), (0, 0, rr)):
-            co2, _ = combined(alphasim, veh, package_sets(alphasim, prm, *one))
+            co2, _ = combined(alphasim, veh, conv + package_sets(alphasim, prm, *one))
             alone.append(100 * (1 - co2 / base))
         # performance-neutral (the floor)
-        pn = neutral_power(alphasim, veh, eng, [], sets, False)
+        pn = neutral_power(alphasim, veh, eng, conv, sets, False)
         neut, tol2 = combined(alphasim, veh, sets + eng.sets(pn, False))
         # future vintage and electrical, performance-neutral
-        fb, tol3 = combined(alphasim, veh, FUTURE + eng.sets(eng.p0, True))
-        pf = neutral_power(alphasim, veh, eng, FUTURE, FUTURE + sets, True)
+        fb, tol3 = combined(alphasim, veh, FUTURE + conv + eng.sets(eng.p0, True))
+        pf = neutral_power(alphasim, veh, eng, FUTURE + conv, FUTURE + sets, True)
         fn, tol4 = combined(alphasim, veh, FUTURE + sets + eng.sets(pf, True))
         paper = 100 * (1 - p5 / p4)
         ours = 100 * (1 - neut / base)
@@ -166,7 +181,7 @@ def main():
         rows.append(dict(cls=cls, base=base, neut=neut, ours=ours, paper=paper,
                          fixed=100 * (1 - fixed / base), alone=alone, p0=eng.p0, pn=pn,
                          n60=eng.sets(pn, False)[1], fut=100 * (1 - fn / fb), pf=pf,
-                         sets=sets, tol=worst, hit=hit))
+                         sets=sets[len(conv):], conv=conv, tol=worst, hit=hit))
     lines = [
         "# Table 7 roadload step: MR 10 %, AR 20 %, RR 20 % on the six exemplars",
         "",
@@ -195,6 +210,9 @@ def main():
         lines.append(f"| {r['cls']} | {r['fixed']:.2f} % | {a[0]:.2f} / {a[1]:.2f} / "
                      f"{a[2]:.2f} % | {r['pf']:.1f} | {r['fut']:.2f} % | {r['paper']:.2f} % | "
                      f"{r['tol']:g} s |")
+    lines += ["", "Converter (every run of the class): `" + "`, `".join(rows[0]["conv"]) +
+              "` for the cars, `" + "`, `".join(rows[-1]["conv"]) + "` for the truck "
+              "(`alphasim fleet trans`).", ""]
     lines += ["", f"Final drive: n_60mph moved along the fitted curve's slope c1 = {c1:g} rpm "
               "per unit ln(displacement) (`alphasim fleet final-drive`).", "",
               "Package parameters (`alphasim fleet roadload --set-args`) and the neutral "
