@@ -2,7 +2,7 @@
 ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/bd -I$(srcdir)/src/proc -I$(srcdir)/src/engine -I$(srcdir)/src/plot \
-	-I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
+	-I$(srcdir)/src/fleet -I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE -pthread -Wall -Wextra -Wshadow -Wstrict-prototypes \
 	-Wno-missing-field-initializers \
 	$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS) $(SAN_CFLAGS)
@@ -83,6 +83,11 @@ libalphasim_a_SOURCES = \
 	src/plot/pl_map.h \
 	src/plot/pl_diff.c \
 	src/plot/pl_diff.h
+# fleet rules (src/fleet, prefix fl_): one line per file
+libalphasim_a_SOURCES += src/fleet/fl.h
+libalphasim_a_SOURCES += src/fleet/fl_trans.c
+libalphasim_a_SOURCES += src/fleet/fl_fd.c
+libalphasim_a_SOURCES += src/fleet/fl_roadload.c
 # block library: one line per file (merge-friendly)
 libalphasim_a_SOURCES += blocks/blocks.h
 libalphasim_a_SOURCES += blocks/core/abs.c
@@ -184,6 +189,7 @@ alphasim_SOURCES += src/cli/cmd_plot.c
 alphasim_SOURCES += src/cli/cmd_diagnose.c
 alphasim_SOURCES += src/cli/cmd_synth.c
 alphasim_SOURCES += src/cli/cmd_engine.c
+alphasim_SOURCES += src/cli/cmd_fleet.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \
@@ -238,6 +244,7 @@ unit_tests += tests/unit/test_effects
 unit_tests += tests/unit/test_effect_table
 unit_tests += tests/unit/test_ports
 unit_tests += tests/unit/test_nan_check
+unit_tests += tests/unit/test_fleet
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -271,6 +278,7 @@ tests_unit_test_dot_SOURCES = tests/unit/test_dot.c tests/unit/testlib.h tests/u
 tests_unit_test_effects_SOURCES = tests/unit/test_effects.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit/testlib.h
 tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
+tests_unit_test_fleet_SOURCES = tests/unit/test_fleet.c tests/unit/testlib.h
 tests_unit_test_nan_check_SOURCES = tests/unit/test_nan_check.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)
@@ -341,6 +349,7 @@ script_tests += tests/scripts/test_diagnosed_camry.sh
 script_tests += tests/scripts/test_private_data.sh
 script_tests += tests/scripts/test_limits.sh
 script_tests += tests/scripts/test_output_safety.sh
+script_tests += tests/scripts/test_fleet.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
@@ -462,9 +471,11 @@ bench-callgrind: bench/bench_runtime$(EXEEXT) bench/diagram.xml
 # The vehicle issue's measured floors on the default vehicle: energy conservation on UDDS,
 # HWFET and US06, step convergence, CO2 x CFR mpg, and fuel against the measured Argonne
 # tests; writes validate/report.md and validate/camry_fuel_rate.png, exits 1 on a missed floor.
+# The fleet issue's Table 7 roadload floor on the six exemplars (doc/fleet.md):
+# validate/fleet_roadload.md.
 EXTRA_PROGRAMS += tests/validate/validate_vehicle
 tests_validate_validate_vehicle_SOURCES = tests/validate/validate_vehicle.c
-CLEANFILES += validate/report.md validate/camry_fuel_rate.png
+CLEANFILES += validate/report.md validate/camry_fuel_rate.png validate/fleet_roadload.md
 validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	@$(MKDIR_P) validate; st=0; \
 	tests/validate/validate_vehicle --vehicle $(srcdir)/diagrams/vehicles/camry_2018.xml \
@@ -476,6 +487,8 @@ validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	  $(srcdir)/diagrams/vehicles/camry_2018.xml $(srcdir)/data validate/synthetic || st=1; \
 	python3 $(srcdir)/tests/validate/validate_engine_scaling.py ./alphasim$(EXEEXT) \
 	  $(abs_top_srcdir) validate/engine_scaling || st=1; \
+	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
+	  ./alphasim$(EXEEXT) $(srcdir) validate || st=1; \
 	exit $$st
 
 # The engine-scaling comparison alone (doc/engine-scaling.md): validate/engine_scaling/report.md
@@ -483,6 +496,13 @@ validate-engine-scaling: alphasim$(EXEEXT)
 	python3 $(srcdir)/tests/validate/validate_engine_scaling.py ./alphasim$(EXEEXT) \
 	  $(abs_top_srcdir) validate/engine_scaling
 .PHONY: validate-engine-scaling
+
+# The fleet roadload floor alone (doc/fleet.md): validate/fleet_roadload.md
+validate-fleet: alphasim$(EXEEXT)
+	@$(MKDIR_P) validate
+	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
+	  ./alphasim$(EXEEXT) $(srcdir) validate
+.PHONY: validate-fleet
 
 # The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
 # (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
@@ -500,7 +520,7 @@ EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams 
 	tests/results \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
 	tests/validate/validate_engine_scaling.py \
-	tests/validate/validate_diagnosed_camry.sh
+	tests/validate/validate_diagnosed_camry.sh tests/validate/validate_fleet_roadload.py
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a
 # VPATH build.
