@@ -61,7 +61,9 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
   optind = 1;
   opterr = 0;
   int c, li = -1;
-  while ((c = getopt_long(argc, argv, "o:l:s:qh", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, ":o:l:s:qh", lo, &li)) != -1) {
+    if (c == ':') /* an option without its value: the wording of the other commands */
+      return cli_usage_error(cmd, "option '%s' needs a value", argv[optind - 1]);
     if (!allow_run_opts && c != 's' && c != 'h' && c != 'q' && c != '?' && c != 6) {
       /* the option's name, not its argument (which getopt has already stepped over) */
       char name[40];

@@ -203,6 +203,7 @@ int cmd_test(int argc, char **argv) {
   long long max_log_bytes = 0;
   cli_strs set = {0}, logs = {0};
   cli_inputs prov_in = {0};
+  const char *made_dir = NULL; /* --plots DIR made by this command */
   pr_results *res = NULL;
   char suffix[64];
   pr_opts po = {0};
@@ -283,6 +284,16 @@ int cmd_test(int argc, char **argv) {
   if (!cli_is_dir(data)) {
     fprintf(stderr, "alphasim test: --data %s: not a directory\n", data);
     goto out;
+  }
+  /* --plots DIR is made when it does not exist (and removed again, if still empty, when the
+   * command fails: nothing is left behind) */
+  if (plots && access(plots, F_OK) != 0 && errno == ENOENT) {
+    if (mkdir(plots, 0777) != 0) {
+      fprintf(stderr, "alphasim test: --plots %s: cannot make the directory: %s\n", plots,
+              strerror(errno));
+      goto out;
+    }
+    made_dir = plots;
   }
   if (plots && !cli_is_dir(plots)) {
     fprintf(stderr, "alphasim test: --plots %s: not a directory\n", plots);
@@ -399,5 +410,6 @@ out:
   cli_strs_free(&set);
   cli_strs_free(&logs);
   cli_inputs_free(&prov_in);
+  if (made_dir && rc != CLI_OK) rmdir(made_dir); /* only when empty */
   return rc;
 }

@@ -47,8 +47,8 @@ static const cli_cmd commands[] = {
 static void usage(FILE *f) {
   fprintf(f, "usage: alphasim COMMAND [ARGS]\n\ncommands:\n");
   for (const cli_cmd *c = commands; c->name; c++) fprintf(f, "  %-8s %s\n", c->name, c->summary);
-  fprintf(f, "\n'alphasim COMMAND --help' describes a command. Exit status: 0 success, 1 a "
-             "comparison failed, 2 an error.\n");
+  fprintf(f, "\n'alphasim COMMAND --help' or 'alphasim help COMMAND' describes a command.\n"
+             "Exit status: 0 success, 1 a comparison failed, 2 an error.\n");
 }
 
 int cli_error(const bd_err *e) {
@@ -227,6 +227,16 @@ void cli_strs_free(cli_strs *s) {
 
 static int dispatch(int argc, char **argv) {
   if (argc < 2) {
+    usage(stderr);
+    return CLI_ERROR;
+  }
+  if (!strcmp(argv[1], "help") && argc == 3) { /* alphasim help CMD: CMD --help */
+    for (const cli_cmd *c = commands; c->name; c++)
+      if (!strcmp(argv[2], c->name)) {
+        char *args[] = {argv[2], "--help", NULL};
+        return c->run(2, args);
+      }
+    fprintf(stderr, "alphasim: unknown command '%s'\n", argv[2]);
     usage(stderr);
     return CLI_ERROR;
   }

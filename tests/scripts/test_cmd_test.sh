@@ -91,9 +91,18 @@ mkdir "$tmp/plots"
 for f in "$tmp"/plots/*.png; do
   [ "$(head -c 4 "$f" | od -An -c | tr -d ' ')" = '211PNG' ] || fail "not a PNG: $f"
 done
-"$ALPHASIM" test "$veh" --data "$data" --plots "$tmp/nonexistent" >"$tmp/out" 2>"$tmp/err"
+# a missing --plots directory is made; a failing command leaves none behind; a file is refused
+"$ALPHASIM" test "$top_srcdir/diagrams/vehicles/camry_2018.xml" --data "$data" --cycle hwfet \
+  --plots "$tmp/newplots" >/dev/null 2>"$tmp/err" && [ -s "$tmp/newplots/hwfet_speed.png" ] \
+  && ok "--plots makes a missing directory" || fail "--plots new dir: $(cat "$tmp/err")"
+"$ALPHASIM" test "$top_srcdir/diagrams/vehicles/camry_2018.xml" --data "$data" --cycle hwfet \
+  --plots "$tmp/failplots" --set nosuch=1 >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] && [ ! -e "$tmp/failplots" ] && [ ! -s "$tmp/out" ] \
+  && ok "--plots: a failed run leaves no directory" || fail "--plots failed run: $(ls -d "$tmp/failplots" 2>&1) $(cat "$tmp/err")"
+: >"$tmp/afile"
+"$ALPHASIM" test "$veh" --data "$data" --plots "$tmp/afile" >"$tmp/out" 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q 'not a directory' "$tmp/err" && [ ! -s "$tmp/out" ] \
-  && ok "--plots into a missing directory: exit 2" || fail "--plots missing dir: $(cat "$tmp/err")"
+  && ok "--plots onto a file: exit 2" || fail "--plots file: $(cat "$tmp/err")"
 
 # --series: one CSV per run, the diagram's logs, nothing temporary left
 mkdir "$tmp/series"

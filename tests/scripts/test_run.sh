@@ -46,6 +46,14 @@ head -1 "$tmp/b.csv" | grep -q 'both.y(1)\[-\],both.y(2)\[-\]' && ok "--log patt
 "$ALPHASIM" run -q "$tmp/m.xml" -o "$tmp/none.csv" --log none || fail "run --log none"
 [ ! -e "$tmp/none.csv" ] && ok "--log none writes nothing" || fail "--log none wrote a file"
 
+# alphasim help CMD is CMD --help; an option without its value says so (as every command does)
+"$ALPHASIM" help run >"$tmp/h1" && "$ALPHASIM" run --help >"$tmp/h2" && cmp -s "$tmp/h1" "$tmp/h2" \
+  && ok "alphasim help run" || fail "help run differs from run --help"
+"$ALPHASIM" help nosuch >/dev/null 2>"$tmp/err"; [ $? -eq 2 ] && grep -q "unknown command 'nosuch'" "$tmp/err" \
+  && ok "help of an unknown command" || fail "help nosuch: $(cat "$tmp/err")"
+"$ALPHASIM" run "$tmp/m.xml" -o >/dev/null 2>"$tmp/err"; [ $? -eq 2 ] && grep -q "option '-o' needs a value" "$tmp/err" \
+  && ok "run -o without a value" || fail "run -o: $(cat "$tmp/err")"
+
 # --set and --stop
 "$ALPHASIM" run -q "$tmp/m.xml" -o "$tmp/d.csv" --set 'v=72[km/h]' --stop 1 || fail "run --set"
 tail -1 "$tmp/d.csv" | grep -q '^1,44.738725841[0-9]*,0.02$' && ok "--set and --stop" || fail "--set: $(tail -1 "$tmp/d.csv")"
