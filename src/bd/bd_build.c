@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "bd_compare.h"
 #include "bd_expr.h"
 #include "bd_hash.h"
 #include "bd_model.h"
@@ -1394,17 +1395,8 @@ static int check_path_overrides(builder *B, bd_err *e) {
   return 0;
 }
 
-static int glob_match(const char *p, const char *s) {
-  if (!*p) return !*s;
-  if (*p == '*') {
-    for (const char *q = s;; q++) {
-      if (glob_match(p + 1, q)) return 1;
-      if (!*q) return 0;
-    }
-  }
-  if (*p == '?' ? *s != '\0' : *p == *s) return glob_match(p + 1, s + 1);
-  return 0;
-}
+/* A --log pattern against a signal name: fnmatch(3), as bd_compare_glob. */
+static int glob_match(const char *p, const char *s) { return bd_compare_glob(p, s); }
 
 static int add_pattern_logs(builder *B, bd_err *e) {
   bd_model *m = B->m;

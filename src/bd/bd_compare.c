@@ -2,6 +2,7 @@
 #include "bd_compare.h"
 
 #include <errno.h>
+#include <fnmatch.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,23 +10,8 @@
 /* ---- glob and tolerances ---- */
 
 int bd_compare_glob(const char *p, const char *s) {
-  const char *star = NULL, *resume = NULL;
-  while (*s) {
-    if (*p == '*') {
-      star = p++;
-      resume = s;
-    } else if (*p && (*p == '?' || *p == *s)) {
-      p++;
-      s++;
-    } else if (star) { /* let the last '*' swallow one more character */
-      p = star + 1;
-      s = ++resume;
-    } else {
-      return 0;
-    }
-  }
-  while (*p == '*') p++;
-  return *p == '\0';
+  /* fnmatch(3) without flags: '*' and '?' match any character, '/' and a leading '.' too */
+  return fnmatch(p, s, 0) == 0;
 }
 
 bd_compare_tol *bd_compare_tol_new(double abstol, double reltol) {

@@ -60,7 +60,7 @@ int bd_compare_tol_read(bd_compare_tol *t, const char *path, bd_err *e);
 /* The rule that applies to a bare signal name (the last match), or NULL for the defaults. */
 const bd_compare_rule *bd_compare_tol_find(const bd_compare_tol *t, const char *name);
 
-/* Nonzero when name matches the glob pattern ('*' and '?'; no other special characters). */
+/* Nonzero when name matches the glob pattern: fnmatch(3) without flags ('*', '?', '[...]'). */
 int bd_compare_glob(const char *pattern, const char *name);
 
 /* ---- results ---- */

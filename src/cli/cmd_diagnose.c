@@ -116,7 +116,7 @@ int cmd_diagnose(int argc, char **argv) {
         o.only = optarg;
         char *buf = strdup(optarg);
         if (!buf) goto done;
-        for (char *t = strtok(buf, ","); t; t = strtok(NULL, ","))
+        for (char *sv = NULL, *t = strtok_r(buf, ",", &sv); t; t = strtok_r(NULL, ",", &sv))
           if (!pr_effect_find(t)) {
             cli_usage_error("diagnose", "--effects: unknown effect '%s' (alphasim blocks lists "
                             "the effect blocks; doc/effects.md)", t);

@@ -163,7 +163,7 @@ static int parse_columns(const char *arg, char **keep, const char **cols) {
   char *s = strdup(arg);
   if (!s) return cli_usage_error("plot", "out of memory");
   *keep = s;
-  for (char *tok = strtok(s, ","); tok; tok = strtok(NULL, ",")) {
+  for (char *sv = NULL, *tok = strtok_r(s, ",", &sv); tok; tok = strtok_r(NULL, ",", &sv)) {
     char *eq = strchr(tok, '=');
     if (!eq || eq == tok || !eq[1])
       return cli_usage_error("plot", "--columns '%s': give NAME=COLUMN", tok);

@@ -59,7 +59,7 @@ static int parse_cycles(const char *list, int *want, int *combined) {
   char *buf = strdup(list);
   if (!buf) return cli_usage_error("test", "out of memory");
   int rc = 0, n = 0;
-  for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) {
+  for (char *sv = NULL, *tok = strtok_r(buf, ", ", &sv); tok; tok = strtok_r(NULL, ", ", &sv)) {
     n++;
     const pr_test_def *d = pr_test_find(tok);
     if (d) {

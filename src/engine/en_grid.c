@@ -197,7 +197,7 @@ static void read_meta(const char *path, en_map *m) {
     while (*p == ' ' || *p == '\t') p++;
     if (*p == '\0' || *p == '\n' || *p == '\r') continue;
     if (*p != '#') break; /* the header: no more comments */
-    for (char *tok = strtok(line + (p - line) + 1, " \t\r\n"); tok; tok = strtok(NULL, " \t\r\n")) {
+    for (char *sv = NULL, *tok = strtok_r(line + (p - line) + 1, " \t\r\n", &sv); tok; tok = strtok_r(NULL, " \t\r\n", &sv)) {
       if (!strncmp(tok, "cylinders=", 10))
         m->cylinders = atoi(tok + 10);
       else if (!strncmp(tok, "fuel=", 5))
