@@ -10,6 +10,7 @@
   <param name="ratio" value="2.80"/>
   <param name="radius" value="0.326" unit="m"/>
   <param name="mass" value="3625" unit="lb"/>
+  <param name="efficiency" value="0"/>                 <!-- final drive efficiency (0: none here, the FWD transaxle's); tstcar's RWD/AWD rules set it -->
   <param name="J_wheels" value="1.6" unit="kg*m^2"/>  <!-- assumption: two driven 17-18 in wheels with tires, rotors, half shafts -->
 
   <inport name="T" unit="N*m"/>
@@ -27,6 +28,7 @@
   <block name="final_drive" type="final_drive">
     <param name="ratio" ref="ratio"/>
     <param name="layout" value="fwd"/>
+    <param name="efficiency" ref="efficiency"/>
   </block>
   <block name="tire" type="tire">
     <param name="radius" ref="radius"/>

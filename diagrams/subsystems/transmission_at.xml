@@ -19,6 +19,8 @@
   <param name="idle_speed" value="650" unit="rpm"/>
   <param name="vintage" value="present"/>            <!-- ALPHAshift and lockup vintage -->
   <param name="shift_time" value="0.5" unit="s"/>    <!-- assumption -->
+  <param name="locked_gear" value="-1"/>             <!-- lockup from this gear on (-1: from the vintage) -->
+  <param name="lock_v_min" value="0" unit="m/s"/>    <!-- lockup open below this vehicle speed (0: none) -->
   <!-- torque converter: generic ADVISOR curve scaled by the paper's rule -->
   <param name="converter" value="../../data/transmissions/advisor_tx_auto4_torque_converter.csv"/>
   <param name="engine_max_torque" value="246" unit="N*m"/>
@@ -100,6 +102,9 @@
   </block>
   <block name="lockup" type="lockup_control">
     <param name="vintage" ref="vintage"/>
+    <param name="locked_gear" ref="locked_gear"/>
+    <param name="unlocked_gear" value="max(locked_gear - 1, -1)"/>
+    <param name="v_min" ref="lock_v_min"/>
   </block>
 
   <wire from="T" to="converter.T"/>
@@ -129,7 +134,7 @@
   <!-- tractive capability for the driver: engine torque x converter torque ratio x gear ratio
        x final drive / radius in the commanded gear (losses left out) -->
   <block name="ratio" type="lookup">
-    <param name="bp1" value="[0 1 2 3 4 5 6 7 8]"/>
+    <param name="bp1" value="linspace(0, numel(ratios), numel(ratios) + 1)"/>   <!-- 0 (neutral), 1..n -->
     <param name="table" value="[ratios(1) ratios]"/>
     <param name="method" value="previous"/>
   </block>

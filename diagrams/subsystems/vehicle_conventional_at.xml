@@ -18,6 +18,17 @@
     them; the extra outports are the signals effects read (doc/vehicle-model.md).
   </description>
 
+  <!-- transmission and driveline settings a vehicle file may override on its instance of this
+       subsystem (the generic vehicle of `alphasim tstcar` does, doc/tstcar.md); the defaults
+       are those of transmission_at.xml and driveline_fwd.xml -->
+  <param name="tx_efficiency" value="0.965"/>
+  <param name="tx_pump_loss" value="[1.0 1.4 1.8 2.6 3.6]" unit="N*m"/>
+  <param name="tx_shift_time" value="0.5" unit="s"/>
+  <param name="tx_locked_gear" value="-1"/>
+  <param name="tx_lock_v_min" value="0" unit="m/s"/>
+  <param name="fd_efficiency" value="0"/>
+  <param name="J_wheels" value="1.6" unit="kg*m^2"/>
+
   <!-- attach points for diagnosed effects (doc/effects.md); each reads 0 when unconnected -->
   <inport name="fuel_adj" default="0"/>              <!-- fuel correction: engine fuel x (1 + fuel_adj) -->
   <inport name="T_load" unit="N*m" default="0"/>     <!-- extra load torque on the crankshaft (added to the accessories' T_acc; its work goes to audit.effects) -->
@@ -105,11 +116,18 @@
     <param name="engine_max_torque" ref="engine_max_torque"/>
     <param name="spin0" ref="spin0"/>
     <param name="spin1" ref="spin1"/>
+    <param name="efficiency" ref="tx_efficiency"/>
+    <param name="pump_loss" ref="tx_pump_loss"/>
+    <param name="shift_time" ref="tx_shift_time"/>
+    <param name="locked_gear" ref="tx_locked_gear"/>
+    <param name="lock_v_min" ref="tx_lock_v_min"/>
   </subsystem>
   <subsystem name="driveline" src="../subsystems/driveline_fwd.xml">
     <param name="ratio" ref="final_drive"/>
     <param name="radius" ref="radius"/>
     <param name="mass" ref="etw"/>
+    <param name="efficiency" ref="fd_efficiency"/>
+    <param name="J_wheels" ref="J_wheels"/>
   </subsystem>
   <subsystem name="chassis" src="../subsystems/chassis.xml">
     <param name="etw" ref="etw"/>
