@@ -2,7 +2,7 @@
 ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/bd -I$(srcdir)/src/proc -I$(srcdir)/src/engine -I$(srcdir)/src/plot \
-	-I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
+	-I$(srcdir)/src/tstcar -I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE -pthread -Wall -Wextra -Wshadow -Wstrict-prototypes \
 	-Wno-missing-field-initializers \
 	$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS) $(SAN_CFLAGS)
@@ -77,6 +77,12 @@ libalphasim_a_SOURCES = \
 	src/plot/pl_gnuplot.h \
 	src/plot/pl_map.c \
 	src/plot/pl_map.h
+# test-car-list rows as vehicles (src/tstcar, prefix tc_): one line per file
+libalphasim_a_SOURCES += src/tstcar/tc.h
+libalphasim_a_SOURCES += src/tstcar/tc_rows.c
+libalphasim_a_SOURCES += src/tstcar/tc_rules.c
+libalphasim_a_SOURCES += src/tstcar/tc_run.c
+libalphasim_a_SOURCES += src/tstcar/tc_report.c
 # block library: one line per file (merge-friendly)
 libalphasim_a_SOURCES += blocks/blocks.h
 libalphasim_a_SOURCES += blocks/core/abs.c
@@ -177,6 +183,7 @@ alphasim_SOURCES += src/cli/cmd_map.c
 alphasim_SOURCES += src/cli/cmd_plot.c
 alphasim_SOURCES += src/cli/cmd_diagnose.c
 alphasim_SOURCES += src/cli/cmd_synth.c
+alphasim_SOURCES += src/cli/cmd_tstcar.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \

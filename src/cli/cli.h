@@ -26,6 +26,7 @@ int cmd_map(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_diagnose(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
+int cmd_tstcar(int argc, char **argv);
 
 /* Print "alphasim: message" (or the bd_err's "FILE:LINE: message") on stderr; returns 2. */
 int cli_error(const bd_err *e);

@@ -35,6 +35,8 @@ static const cli_cmd commands[] = {
      "find the residual against measured tests, add the effects that explain it", cmd_diagnose},
     {"synth", "VEHICLE.xml --cycle NAME --effect NAME [--param K=V]... -o MEASURED.csv",
      "write a synthetic measured test: the model plus effects it does not declare", cmd_synth},
+    {"tstcar", "ROWS.csv [--json] [-j N] [options]",
+     "simulate EPA test-car-list rows as generic vehicles over FTP and HWFET", cmd_tstcar},
     {NULL, NULL, NULL, NULL},
 };
 
@@ -42,7 +44,7 @@ static void usage(FILE *f) {
   fprintf(f, "usage: alphasim COMMAND [ARGS]\n\ncommands:\n");
   for (const cli_cmd *c = commands; c->name; c++) fprintf(f, "  %-8s %s\n", c->name, c->summary);
   fprintf(f, "\n'alphasim COMMAND --help' describes a command. Exit status: 0 success, 1 a "
-             "comparison failed, 2 an error.\n");
+             "comparison failed (tstcar: some rows failed), 2 an error.\n");
 }
 
 int cli_error(const bd_err *e) {

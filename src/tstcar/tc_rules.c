@@ -1,0 +1,249 @@
+/* tc_rules.c: the rules that turn a test-car-list row into the generic vehicle's parameters:
+ * engine family and scale, gearbox by type and gear count, tire radius, driveline layout,
+ * vintage. Global rules tuned on the shared rows, never per row (doc/tstcar.md). */
+#include <assert.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bd_csv.h"
+#include "tc.h"
+
+#define TC_W_PER_HP 745.69987158227022 /* mechanical horsepower, 550 ft*lbf/s */
+#define TC_MPH 0.44704                 /* m/s */
+
+/* ---- engine families ------------------------------------------------------------------ */
+
+/* The maps of data/engines (displacements from data/engines/maps.txt), lowest specific
+ * power first within each kind. */
+static const struct {
+  const char *name, *map;
+  double disp_L;
+} family_table[] = {
+    {"Mazda 2.5 NA", "2018_Mazda_2.5L_Skyactiv-G_map.csv", 2.488},
+    {"A25A-FKS 2.5 NA", "2018_Toyota_2.5L_A25A-FKS_map.csv", 2.487},
+    {"Ford 1.6 turbo", "2013_Ford_1.6L_EcoBoost_map.csv", 1.596},
+    {"Honda 1.5 turbo", "2016_Honda_1.5L_L15B7_map.csv", 1.498},
+};
+enum { FAM_MAZDA, FAM_A25A, FAM_FORD, FAM_HONDA, FAM_N };
+
+int tc_families_load(const char *data_dir, tc_families *fam, bd_err *e) {
+  assert(FAM_N <= (int)(sizeof fam->f / sizeof fam->f[0]));
+  memset(fam, 0, sizeof *fam);
+  for (int i = 0; i < FAM_N; i++) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/engines/%s", data_dir, family_table[i].map);
+    bd_csv *c = bd_csv_read(path, e);
+    if (!c) return -1;
+    const int cs = bd_csv_column(c, "speed", e), cw = cs < 0 ? -1 : bd_csv_column(c, "wot", e);
+    if (cw < 0) {
+      bd_csv_free(c);
+      return -1;
+    }
+    tc_family *f = &fam->f[i];
+    f->name = family_table[i].name;
+    f->map = family_table[i].map;
+    f->disp_L = family_table[i].disp_L;
+    for (int k = 0; k < c->nrows; k++) { /* SI: rad/s, N*m */
+      const double w = bd_csv_at(c, k, cs), t = bd_csv_at(c, k, cw);
+      if (w * t > f->p_max_W) f->p_max_W = w * t;
+      if (t > f->t_max_Nm) f->t_max_Nm = t;
+    }
+    bd_csv_free(c);
+    if (!(f->p_max_W > 0 && f->t_max_Nm > 0))
+      return bd_err_set(e, path, 0, "the map's WOT curve has no positive power");
+    fam->n++;
+  }
+  return 0;
+}
+
+/* Specific power at and above which an engine takes a turbocharged map, hp/L: the naturally
+ * aspirated maps have 71 and 80 hp/L, the turbocharged ones 109 and 116. */
+#define TC_TURBO_HP_PER_L 95.0
+/* Below this (NA) the Mazda map, above it the A25A-FKS. */
+#define TC_NA_SPLIT_HP_PER_L 76.0
+/* Below this (turbo) the Ford map, above it the Honda. */
+#define TC_TURBO_SPLIT_HP_PER_L 112.0
+
+static int family_choose(double hp_per_L) {
+  if (hp_per_L >= TC_TURBO_HP_PER_L) return hp_per_L < TC_TURBO_SPLIT_HP_PER_L ? FAM_FORD : FAM_HONDA;
+  return hp_per_L < TC_NA_SPLIT_HP_PER_L ? FAM_MAZDA : FAM_A25A;
+}
+
+/* The engine's resizing: proportional (every torque and the fuel rate x scale, the BSFC at a
+ * speed and BMEP unchanged) to the row's rated power. The one place the scaling is chosen. */
+static double engine_scale(const tc_row *r, const tc_family *f) {
+  return r->rated_hp * TC_W_PER_HP / f->p_max_W;
+}
+
+/* ---- gearboxes ------------------------------------------------------------------------- */
+
+/* Ratio sets of well-known transmissions by gear count (doc/tstcar.md cites each). */
+typedef struct ratio_set {
+  int n;
+  int rwd;          /* 1: for R/A/4 layouts, 0: for F, -1: any */
+  const char *name;
+  double r[TC_MAX_GEARS];
+} ratio_set;
+static const ratio_set ratio_sets[] = {
+    {5, -1, "Toyota A750 5AT", {3.520, 2.042, 1.400, 1.000, 0.716}},
+    {6, -1, "GM 6T40 6AT", {4.584, 2.964, 1.912, 1.446, 1.000, 0.746}},
+    {7, -1, "Mercedes 7G-Tronic 7AT", {4.377, 2.859, 1.921, 1.368, 1.000, 0.820, 0.728}},
+    {8, 0, "Aisin AWF8F35 8AT", {5.519, 3.184, 2.050, 1.492, 1.235, 1.000, 0.801, 0.673}},
+    {8, 1, "ZF 8HP 8AT", {4.696, 3.130, 2.104, 1.667, 1.285, 1.000, 0.839, 0.667}},
+    {9, 0, "ZF 9HP 9AT", {4.70, 2.84, 1.91, 1.38, 1.00, 0.81, 0.70, 0.58, 0.48}},
+    {9, 1, "Mercedes 9G-Tronic 9AT", {5.503, 3.333, 2.315, 1.661, 1.211, 1.000, 0.865, 0.717, 0.601}},
+    {10, -1, "Ford/GM 10R80 10AT",
+     {4.696, 2.985, 2.146, 1.769, 1.520, 1.275, 1.000, 0.854, 0.689, 0.636}},
+};
+
+/* A CVT as a stepped automatic: TC_CVT_STEPS ratios spaced geometrically over the ratio
+ * range of the Jatco CVT8 (2.631 to 0.378, the paper's benchmarked Altima CVT). */
+#define TC_CVT_STEPS 12
+#define TC_CVT_LOW 2.631
+#define TC_CVT_HIGH 0.378
+
+/* Per kind: gearbox torque efficiency, pump loss x the Camry's, shift time, lockup from gear
+ * (-1: vintage), clutch launch speed (0: none). Assumptions, doc/tstcar.md. */
+static const struct {
+  double eff, pump, shift_s;
+  int locked_gear;
+  double launch_rpm;
+} kind_table[] = {
+    [TC_AT] = {0.965, 1.0, 0.5, -1, 0},
+    [TC_CVT] = {0.935, 2.0, 0.2, 2, 0},
+    [TC_MT] = {0.975, 0.0, 0.5, 1, 1000},
+    [TC_DCT] = {0.970, 0.5, 0.3, 1, 1000},
+};
+
+/* Final drive efficiency by drive code (paper, "Transmissions & Final Drive": a RWD
+ * differential 96.2 %, the FWD transaxle's 98 % is in the gearbox's efficiency); AWD and 4WD
+ * add a transfer case and second axle (assumption: 97 %). */
+#define TC_FD_RWD (0.962 / 0.98)
+#define TC_FD_AWD_EXTRA 0.97
+
+/* ALPHA's engine speed at 60 mph in top gear for past and present vintages against
+ * displacement (doc/vehicles.md): a row this far or more below it is of the future vintage
+ * (half the paper's 250 rpm future downspeeding). */
+static const double n60_disp_L[] = {1.4, 1.6, 1.8, 2.2, 2.5, 2.8, 3.4, 4.0, 4.3};
+static const double n60_rpm[] = {2050, 1950, 1850, 1740, 1725, 1710, 1660, 1600, 1570};
+#define TC_FUTURE_MARGIN_RPM 125.0
+
+static double n60_present(double disp_L) {
+  const int n = (int)(sizeof n60_rpm / sizeof n60_rpm[0]);
+  if (disp_L <= n60_disp_L[0]) return n60_rpm[0];
+  for (int i = 1; i < n; i++)
+    if (disp_L <= n60_disp_L[i])
+      return n60_rpm[i - 1] + (n60_rpm[i] - n60_rpm[i - 1]) * (disp_L - n60_disp_L[i - 1]) /
+                                  (n60_disp_L[i] - n60_disp_L[i - 1]);
+  return n60_rpm[n - 1];
+}
+
+static int kind_of(const char *code, tc_kind *k) {
+  if (!strcmp(code, "A") || !strcmp(code, "SA")) *k = TC_AT;
+  else if (!strcmp(code, "CVT") || !strcmp(code, "SCV")) *k = TC_CVT;
+  else if (!strcmp(code, "M")) *k = TC_MT;
+  else if (!strcmp(code, "AM") || !strcmp(code, "AMS")) *k = TC_DCT;
+  else return -1;
+  return 0;
+}
+
+int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *msg) {
+  assert(r && fam && s && msg && fam->n == FAM_N);
+  memset(s, 0, sizeof *s);
+  if (r->err[0]) return snprintf(msg, TC_MSG, "%s", r->err), -1;
+  if (kind_of(r->trans, &s->kind))
+    return snprintf(msg, TC_MSG, "row %d: trans_type_code '%s' is not one alphasim tstcar "
+                    "builds (A, SA, CVT, SCV, M, AM, AMS)", r->row, BD_QUOTE(r->trans)), -1;
+  const int rwd = !strcmp(r->drive, "R"), awd = !strcmp(r->drive, "A") || !strcmp(r->drive, "4");
+  if (!rwd && !awd && strcmp(r->drive, "F"))
+    return snprintf(msg, TC_MSG, "row %d: drive_code '%s' is not F, R, A or 4", r->row,
+                    BD_QUOTE(r->drive)), -1;
+  /* engine */
+  s->fam = &fam->f[family_choose(r->rated_hp / r->disp_L)];
+  s->scale = engine_scale(r, s->fam);
+  /* gearbox */
+  if (s->kind == TC_CVT) {
+    s->ngear = TC_CVT_STEPS;
+    for (int i = 0; i < TC_CVT_STEPS; i++)
+      s->ratios[i] = TC_CVT_LOW * pow(TC_CVT_HIGH / TC_CVT_LOW, (double)i / (TC_CVT_STEPS - 1));
+    s->ratio_source = "CVT (Jatco CVT8 range, 12 steps)";
+  } else {
+    const ratio_set *best = NULL;
+    for (size_t i = 0; i < sizeof ratio_sets / sizeof ratio_sets[0]; i++) {
+      const ratio_set *q = &ratio_sets[i];
+      if (q->n == r->gears && (q->rwd < 0 || q->rwd == (rwd || awd))) best = q;
+    }
+    if (!best)
+      return snprintf(msg, TC_MSG, "row %d: no %d-speed gear ratio set (alphasim tstcar has "
+                      "5 to 10 speeds)", r->row, r->gears), -1;
+    s->ngear = best->n;
+    memcpy(s->ratios, best->r, sizeof(double) * (size_t)best->n);
+    s->ratio_source = best->name;
+  }
+  /* tire: N/V = top gear x axle x wheel rpm per mph */
+  s->final_drive = r->axle;
+  s->radius_m = TC_MPH * 60.0 * s->ratios[s->ngear - 1] * r->axle / (2 * M_PI * r->nv);
+  if (!(s->radius_m > 0.2 && s->radius_m < 0.6))
+    return snprintf(msg, TC_MSG, "row %d: N/V %g, axle %g and top gear %g give a tire radius "
+                    "of %.3f m, outside 0.2 to 0.6 m", r->row, r->nv, r->axle,
+                    s->ratios[s->ngear - 1], s->radius_m), -1;
+  s->future = r->nv * 60.0 <= n60_present(r->disp_L) - TC_FUTURE_MARGIN_RPM;
+  s->tx_efficiency = kind_table[s->kind].eff;
+  s->pump_scale = kind_table[s->kind].pump;
+  s->shift_time_s = kind_table[s->kind].shift_s;
+  s->locked_gear = kind_table[s->kind].locked_gear;
+  s->launch_rpm = kind_table[s->kind].launch_rpm;
+  s->fd_efficiency = rwd ? TC_FD_RWD : awd ? TC_FD_RWD * TC_FD_AWD_EXTRA : 0;
+  s->J_wheels = awd ? 3.2 : 1.6; /* kg*m^2: four wheels turn on an AWD dynamometer */
+  return 0;
+}
+
+int tc_spec_sets(const tc_row *r, const tc_spec *s, const char *data_dir, char *buf, size_t n,
+                 const char **set) {
+  size_t k = 0;
+  int ns = 0;
+#define ADD(...)                                                            \
+  do {                                                                      \
+    int w_ = snprintf(buf + k, n - k, __VA_ARGS__);                         \
+    if (w_ < 0 || (size_t)w_ >= n - k || ns >= TC_NSET) return -1;          \
+    set[ns++] = buf + k;                                                    \
+    k += (size_t)w_ + 1;                                                    \
+  } while (0)
+  ADD("etw=%.17g[lb]", r->etw_lb);
+  ADD("A_target=%.17g[lbf]", r->A_lbf);
+  ADD("B_target=%.17g[lbf/mph]", r->B_lbf_mph);
+  ADD("C_target=%.17g[lbf/mph^2]", r->C_lbf_mph2);
+  ADD("engine_map=%s/engines/%s", data_dir, s->fam->map);
+  ADD("engine_scale=%.17g", s->scale);
+  ADD("map_max_torque=%.17g", s->fam->t_max_Nm);
+  ADD("map_displacement=%.17g[L]", s->fam->disp_L);
+  {
+    int w = snprintf(buf + k, n - k, "ratios=[");
+    if (w < 0 || (size_t)w >= n - k || ns >= TC_NSET) return -1;
+    size_t k0 = k;
+    k += (size_t)w;
+    for (int i = 0; i < s->ngear; i++) {
+      w = snprintf(buf + k, n - k, "%s%.17g", i ? " " : "", s->ratios[i]);
+      if (w < 0 || (size_t)w >= n - k) return -1;
+      k += (size_t)w;
+    }
+    w = snprintf(buf + k, n - k, "]");
+    if (w < 0 || (size_t)w >= n - k) return -1;
+    k += (size_t)w + 1;
+    set[ns++] = buf + k0;
+  }
+  ADD("final_drive=%.17g", s->final_drive);
+  ADD("radius=%.17g[m]", s->radius_m);
+  ADD("vintage=%s", s->future ? "future" : "present");
+  ADD("tx_efficiency=%.17g", s->tx_efficiency);
+  ADD("pump_scale=%.17g", s->pump_scale);
+  ADD("shift_time=%.17g[s]", s->shift_time_s);
+  ADD("locked_gear=%d", s->locked_gear);
+  ADD("launch_speed=%.17g[rpm]", s->launch_rpm);
+  ADD("fd_efficiency=%.17g", s->fd_efficiency);
+  ADD("J_wheels=%.17g[kg*m^2]", s->J_wheels);
+#undef ADD
+  return ns;
+}
