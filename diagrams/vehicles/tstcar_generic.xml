@@ -47,6 +47,8 @@
   <param name="launch_speed" value="0" unit="rpm"/>
   <param name="fd_efficiency" value="0"/>                       <!-- 0: FWD, in the transaxle -->
   <param name="J_wheels" value="1.6" unit="kg*m^2"/>
+  <!-- offset of ALPHAshift's minimum engine speeds (a manual's prescribed shift points) -->
+  <param name="shift_offset" value="0" unit="rpm"/>
   <param name="vintage" value="future"/>
   <param name="electrical_vintage" value="present"/>
   <param name="electrical_load" value="260" unit="W"/>
@@ -61,6 +63,8 @@
     <param name="fd_efficiency" ref="fd_efficiency"/>
     <param name="J_wheels" ref="J_wheels"/>
   </subsystem>
+  <block name="shift_offset" type="constant"><param name="value" ref="shift_offset"/></block>
+  <wire from="shift_offset" to="vehicle.shift_dw"/>
 
   <!-- time series (the names alphasim plot expects) -->
   <log signal="vehicle.v_target" as="target" unit="mph"/>

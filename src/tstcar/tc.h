@@ -24,7 +24,7 @@ typedef struct tc_row {
   double disp_L;              /* displacement_L */
   double rated_hp;            /* rated_hp */
   double etw_lb;              /* etw_lb */
-  double axle;                /* axle_ratio */
+  double axle;                /* axle_ratio (0: unknown) */
   double nv;                  /* n_v_ratio: engine rpm per mph in top gear */
   double A_lbf, B_lbf_mph, C_lbf_mph2; /* target road load */
   int gears;                  /* gears (1 for a CVT) */
@@ -79,7 +79,13 @@ typedef struct tc_spec {
   double final_drive;         /* the row's axle ratio */
   double radius_m;            /* from N/V, top gear and axle */
   int future;                 /* vintage future (else present) */
-  double tx_efficiency, pump_scale, shift_time_s, launch_rpm, fd_efficiency, J_wheels;
+  double tx_efficiency;       /* gearbox torque efficiency */
+  double pump_scale;          /* pump loss x the Camry's */
+  double shift_time_s;
+  double launch_rpm;          /* clutch launch: lockup below this engine speed in 1st (0: none) */
+  double fd_efficiency;       /* final drive efficiency (0: in the FWD transaxle) */
+  double J_wheels;            /* driven wheels' inertia, kg*m^2 */
+  double shift_offset_rpm;    /* raise of ALPHAshift's minimum speeds */
   int locked_gear;            /* -1: from the vintage */
 } tc_spec;
 

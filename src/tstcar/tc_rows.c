@@ -131,7 +131,7 @@ static void fill_row(const char *path, tc_row *r, char **fld, int nf, const int 
   r->gears = (int)v[C_GEARS];
   static const struct { int col; const char *what; double lo, hi; } range[] = {
       {C_DISP, "displacement_L", 0.5, 10}, {C_HP, "rated_hp", 30, 2000},
-      {C_ETW, "etw_lb", 1000, 20000},      {C_AXLE, "axle_ratio", 1, 10},
+      {C_ETW, "etw_lb", 1000, 20000},      {C_AXLE, "axle_ratio", 0, 10}, /* 0: unknown */
       {C_NV, "n_v_ratio", 5, 100},
   };
   for (size_t i = 0; i < sizeof range / sizeof range[0]; i++) {

@@ -104,24 +104,36 @@ static const ratio_set ratio_sets[] = {
 #define TC_CVT_LOW 2.631
 #define TC_CVT_HIGH 0.378
 
+/* A manual is driven on the test by the manufacturer's shift schedule, not by ALPHAshift's
+ * lowest-consumption choice: its minimum engine speeds are raised by this (assumption). */
+#define TC_MT_SHIFT_OFFSET_RPM 400.0
+
+/* Tire rolling radius range, m: a radius from N/V, the axle and the ratio set's top gear
+ * outside it means that the set's top gear is not the row's; the radius is then held at the
+ * nearer end and the ratios rescaled so that top gear x axle still gives the row's N/V.
+ * A row without an axle ratio (0) takes TC_RADIUS_DEFAULT and the final drive from N/V. */
+#define TC_RADIUS_MIN 0.28
+#define TC_RADIUS_MAX 0.40
+#define TC_RADIUS_DEFAULT 0.33
+
 /* Per kind: gearbox torque efficiency, pump loss x the Camry's, shift time, lockup from gear
  * (-1: vintage), clutch launch speed (0: none). Assumptions, doc/tstcar.md. */
 static const struct {
   double eff, pump, shift_s;
   int locked_gear;
-  double launch_rpm;
+  double launch_rpm, shift_offset_rpm;
 } kind_table[] = {
-    [TC_AT] = {0.965, 1.0, 0.5, -1, 0},
-    [TC_CVT] = {0.935, 2.0, 0.2, 2, 0},
-    [TC_MT] = {0.975, 0.0, 0.5, 1, 1000},
-    [TC_DCT] = {0.970, 0.5, 0.3, 1, 1000},
+    [TC_AT] = {0.965, 1.0, 0.5, -1, 0, 0},
+    [TC_CVT] = {0.935, 2.0, 0.2, 2, 0, 0},
+    [TC_MT] = {0.975, 0.0, 0.5, 1, 1000, TC_MT_SHIFT_OFFSET_RPM},
+    [TC_DCT] = {0.970, 0.5, 0.3, 1, 1000, 0},
 };
 
 /* Final drive efficiency by drive code (paper, "Transmissions & Final Drive": a RWD
  * differential 96.2 %, the FWD transaxle's 98 % is in the gearbox's efficiency); AWD and 4WD
- * add a transfer case and second axle (assumption: 97 %). */
+ * add a transfer case and second axle (assumption: 99 %). */
 #define TC_FD_RWD (0.962 / 0.98)
-#define TC_FD_AWD_EXTRA 0.97
+#define TC_FD_AWD_EXTRA 0.99
 
 /* ALPHA's engine speed at 60 mph in top gear for past and present vintages against
  * displacement (doc/vehicles.md): a row this far or more below it is of the future vintage
@@ -182,19 +194,28 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
     memcpy(s->ratios, best->r, sizeof(double) * (size_t)best->n);
     s->ratio_source = best->name;
   }
-  /* tire: N/V = top gear x axle x wheel rpm per mph */
-  s->final_drive = r->axle;
-  s->radius_m = TC_MPH * 60.0 * s->ratios[s->ngear - 1] * r->axle / (2 * M_PI * r->nv);
-  if (!(s->radius_m > 0.2 && s->radius_m < 0.6))
-    return snprintf(msg, TC_MSG, "row %d: N/V %g, axle %g and top gear %g give a tire radius "
-                    "of %.3f m, outside 0.2 to 0.6 m", r->row, r->nv, r->axle,
-                    s->ratios[s->ngear - 1], s->radius_m), -1;
+  /* tire: N/V = top gear x axle x wheel rpm per mph, i.e. top x axle / radius is fixed */
+  const double top_per_radius = r->nv * 2 * M_PI / (TC_MPH * 60.0); /* overall ratio per m */
+  if (r->axle > 0) {
+    s->final_drive = r->axle;
+    s->radius_m = s->ratios[s->ngear - 1] * r->axle / top_per_radius;
+    const double rr = fmin(fmax(s->radius_m, TC_RADIUS_MIN), TC_RADIUS_MAX);
+    if (rr != s->radius_m) { /* rescale the set: its top gear is not the row's */
+      const double k = rr * top_per_radius / (s->ratios[s->ngear - 1] * r->axle);
+      for (int i = 0; i < s->ngear; i++) s->ratios[i] *= k;
+      s->radius_m = rr;
+    }
+  } else {
+    s->radius_m = TC_RADIUS_DEFAULT;
+    s->final_drive = top_per_radius * s->radius_m / s->ratios[s->ngear - 1];
+  }
   s->future = r->nv * 60.0 <= n60_present(r->disp_L) - TC_FUTURE_MARGIN_RPM;
   s->tx_efficiency = kind_table[s->kind].eff;
   s->pump_scale = kind_table[s->kind].pump;
   s->shift_time_s = kind_table[s->kind].shift_s;
   s->locked_gear = kind_table[s->kind].locked_gear;
   s->launch_rpm = kind_table[s->kind].launch_rpm;
+  s->shift_offset_rpm = kind_table[s->kind].shift_offset_rpm;
   s->fd_efficiency = rwd ? TC_FD_RWD : awd ? TC_FD_RWD * TC_FD_AWD_EXTRA : 0;
   s->J_wheels = awd ? 3.2 : 1.6; /* kg*m^2: four wheels turn on an AWD dynamometer */
   return 0;
@@ -244,6 +265,7 @@ int tc_spec_sets(const tc_row *r, const tc_spec *s, const char *data_dir, char *
   ADD("launch_speed=%.17g[rpm]", s->launch_rpm);
   ADD("fd_efficiency=%.17g", s->fd_efficiency);
   ADD("J_wheels=%.17g[kg*m^2]", s->J_wheels);
+  ADD("shift_offset=%.17g[rpm]", s->shift_offset_rpm);
 #undef ADD
   return ns;
 }
