@@ -334,6 +334,7 @@ script_tests += tests/scripts/test_diagnosed_camry.sh
 script_tests += tests/scripts/test_private_data.sh
 script_tests += tests/scripts/test_limits.sh
 script_tests += tests/scripts/test_output_safety.sh
+script_tests += tests/scripts/test_tstcar.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
@@ -449,9 +450,14 @@ bench-callgrind: bench/bench_runtime$(EXEEXT) bench/diagram.xml
 # The vehicle issue's measured floors on the default vehicle: energy conservation on UDDS,
 # HWFET and US06, step convergence, CO2 x CFR mpg, and fuel against the measured Argonne
 # tests; writes validate/report.md and validate/camry_fuel_rate.png, exits 1 on a missed floor.
+# Also the tstcar floor (median |combined CO2 error| <= 5 % on the shared test-car-list rows,
+# written into doc/tstcar.md; several minutes).
 EXTRA_PROGRAMS += tests/validate/validate_vehicle
 tests_validate_validate_vehicle_SOURCES = tests/validate/validate_vehicle.c
-CLEANFILES += validate/report.md validate/camry_fuel_rate.png
+CLEANFILES += validate/report.md validate/camry_fuel_rate.png validate/tstcar.txt \
+	validate/tstcar.err validate/tstcar_block.md validate/tstcar_doc.md
+# threads of the tstcar floor (all 285 shared test-car-list rows; doc/tstcar.md)
+TSTCAR_JOBS = 2
 validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	@$(MKDIR_P) validate; st=0; \
 	tests/validate/validate_vehicle --vehicle $(srcdir)/diagrams/vehicles/camry_2018.xml \
@@ -461,7 +467,15 @@ validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	  validate || st=1; \
 	python3 $(srcdir)/tests/validate/validate_diagnose.py ./alphasim$(EXEEXT) \
 	  $(srcdir)/diagrams/vehicles/camry_2018.xml $(srcdir)/data validate/synthetic || st=1; \
+	$(SHELL) $(srcdir)/tests/validate/validate_tstcar.sh ./alphasim$(EXEEXT) $(srcdir) \
+	  validate $(TSTCAR_JOBS) || st=1; \
 	exit $$st
+
+# the tstcar floor alone
+validate-tstcar: alphasim$(EXEEXT)
+	@$(SHELL) $(srcdir)/tests/validate/validate_tstcar.sh ./alphasim$(EXEEXT) $(srcdir) \
+	  validate $(TSTCAR_JOBS)
+.PHONY: validate-tstcar
 
 # The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
 # (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
@@ -477,7 +491,7 @@ update-diagnosed: alphasim$(EXEEXT)
 
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
-	tests/validate/validate_diagnosed_camry.sh
+	tests/validate/validate_diagnosed_camry.sh tests/validate/validate_tstcar.sh
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a
 # VPATH build.

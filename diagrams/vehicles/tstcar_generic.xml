@@ -34,6 +34,8 @@
   <param name="displacement" value="map_displacement * engine_scale"/>
   <param name="engine_J" value="0.17[kg*m^2] * engine_scale"/>
   <param name="idle_speed" value="650" unit="rpm"/>
+  <!-- the family's fuel relative to its measured engine (tstcar's calibration, doc/tstcar.md) -->
+  <param name="fuel_factor" value="1"/>
   <!-- gearbox and driveline -->
   <param name="ratios" value="[5.519 3.184 2.050 1.492 1.235 1.000 0.801 0.673]"/>
   <param name="final_drive" value="2.80"/>
@@ -65,6 +67,8 @@
   </subsystem>
   <block name="shift_offset" type="constant"><param name="value" ref="shift_offset"/></block>
   <wire from="shift_offset" to="vehicle.shift_dw"/>
+  <block name="fuel_adj" type="constant"><param name="value" value="fuel_factor - 1"/></block>
+  <wire from="fuel_adj" to="vehicle.fuel_adj"/>
 
   <!-- time series (the names alphasim plot expects) -->
   <log signal="vehicle.v_target" as="target" unit="mph"/>

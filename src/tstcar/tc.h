@@ -21,11 +21,12 @@ typedef struct tc_row {
   int row;                    /* 1-based data row of the input */
   int line;                   /* its line in the file */
   char label[TC_LABEL];       /* "make model" for the text output */
+  char model[TC_LABEL];       /* the model column (the hybrid rule reads it) */
   double disp_L;              /* displacement_L */
   double rated_hp;            /* rated_hp */
   double etw_lb;              /* etw_lb */
   double axle;                /* axle_ratio (0: unknown) */
-  double nv;                  /* n_v_ratio: engine rpm per mph in top gear */
+  double nv;                  /* n_v_ratio: engine rpm per mph in top gear (0: unknown) */
   double A_lbf, B_lbf_mph, C_lbf_mph2; /* target road load */
   int gears;                  /* gears (1 for a CVT) */
   char trans[TC_TEXT];        /* trans_type_code: A, SA, CVT, SCV, M, AM, AMS */
@@ -58,6 +59,7 @@ typedef struct tc_family {
   double disp_L;              /* the map's displacement (data/engines/maps.txt) */
   double p_max_W;             /* the map's highest WOT power (read from the map) */
   double t_max_Nm;            /* the map's highest WOT torque (read from the map) */
+  double fuel_factor;         /* the family's fuel relative to the map (calibration) */
 } tc_family;
 
 typedef struct tc_families {

@@ -136,6 +136,7 @@ static void fill_row(const char *path, tc_row *r, char **fld, int nf, const int 
   };
   for (size_t i = 0; i < sizeof range / sizeof range[0]; i++) {
     const double x = v[range[i].col];
+    if (range[i].col == C_NV && x == 0) continue; /* unknown: the rules' default */
     if (!(x >= range[i].lo && x <= range[i].hi)) {
       snprintf(r->err, TC_MSG, "%s:%d: row %d: column '%s': %g is outside %g to %g", path,
                r->line, r->row, range[i].what, x, range[i].lo, range[i].hi);
@@ -204,8 +205,9 @@ int tc_rows_read(const char *path, tc_rows *rows, bd_err *e) {
                lineno, r->row, nf, nhead);
       continue;
     }
-    snprintf(r->label, TC_LABEL, "%s %s", opt[O_MAKE] >= 0 ? trim(fld[opt[O_MAKE]]) : "",
-             opt[O_MODEL] >= 0 ? trim(fld[opt[O_MODEL]]) : "");
+    snprintf(r->model, TC_LABEL, "%s", opt[O_MODEL] >= 0 ? trim(fld[opt[O_MODEL]]) : "");
+    snprintf(r->label, TC_LABEL, "%.40s %.50s", opt[O_MAKE] >= 0 ? trim(fld[opt[O_MAKE]]) : "",
+             r->model);
     if (opt[O_FTP] >= 0 && number(trim(fld[opt[O_FTP]]), &r->ftp_meas)) r->ftp_meas = NAN;
     if (opt[O_HWY] >= 0 && number(trim(fld[opt[O_HWY]]), &r->hwy_meas)) r->hwy_meas = NAN;
     fill_row(path, r, fld, nf, req);

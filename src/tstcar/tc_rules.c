@@ -2,6 +2,7 @@
  * engine family and scale, gearbox by type and gear count, tire radius, driveline layout,
  * vintage. Global rules tuned on the shared rows, never per row (doc/tstcar.md). */
 #include <assert.h>
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,14 +18,17 @@
 
 /* The maps of data/engines (displacements from data/engines/maps.txt), lowest specific
  * power first within each kind. */
+/* fuel_factor: the fuel of the family's engines in the fleet relative to the measured one, a
+ * calibration on the shared rows (doc/tstcar.md): the A25A-FKS (40 % peak efficiency) is
+ * better than the NA engines of 76-95 hp/L it stands for; the Mazda map's rows come out high. */
 static const struct {
   const char *name, *map;
-  double disp_L;
+  double disp_L, fuel_factor;
 } family_table[] = {
-    {"Mazda 2.5 NA", "2018_Mazda_2.5L_Skyactiv-G_map.csv", 2.488},
-    {"A25A-FKS 2.5 NA", "2018_Toyota_2.5L_A25A-FKS_map.csv", 2.487},
-    {"Ford 1.6 turbo", "2013_Ford_1.6L_EcoBoost_map.csv", 1.596},
-    {"Honda 1.5 turbo", "2016_Honda_1.5L_L15B7_map.csv", 1.498},
+    {"Mazda 2.5 NA", "2018_Mazda_2.5L_Skyactiv-G_map.csv", 2.488, 0.97},
+    {"A25A-FKS 2.5 NA", "2018_Toyota_2.5L_A25A-FKS_map.csv", 2.487, 1.03},
+    {"Ford 1.6 turbo", "2013_Ford_1.6L_EcoBoost_map.csv", 1.596, 1.0},
+    {"Honda 1.5 turbo", "2016_Honda_1.5L_L15B7_map.csv", 1.498, 1.0},
 };
 enum { FAM_MAZDA, FAM_A25A, FAM_FORD, FAM_HONDA, FAM_N };
 
@@ -45,6 +49,7 @@ int tc_families_load(const char *data_dir, tc_families *fam, bd_err *e) {
     f->name = family_table[i].name;
     f->map = family_table[i].map;
     f->disp_L = family_table[i].disp_L;
+    f->fuel_factor = family_table[i].fuel_factor;
     for (int k = 0; k < c->nrows; k++) { /* SI: rad/s, N*m */
       const double w = bd_csv_at(c, k, cs), t = bd_csv_at(c, k, cw);
       if (w * t > f->p_max_W) f->p_max_W = w * t;
@@ -152,6 +157,35 @@ static double n60_present(double disp_L) {
   return n60_rpm[n - 1];
 }
 
+/* A hybrid (the generic vehicle is conventional): by its model name, the only input that
+ * tells. Words matched case-insensitively; also a number followed by 'h' ("LC 500h"). */
+static const char *const hybrid_words[] = {"hybrid", "hev", "phev", "prius", "prime",
+                                           "insight", "ioniq", "niro", NULL};
+
+static int is_hybrid(const char *model) {
+  char w[TC_LABEL];
+  const char *p = model;
+  while (*p) {
+    while (*p && !isalnum((unsigned char)*p)) p++;
+    size_t n = 0;
+    while (isalnum((unsigned char)p[n]) && n + 1 < sizeof w) {
+      w[n] = (char)tolower((unsigned char)p[n]);
+      n++;
+    }
+    w[n] = '\0';
+    p += n;
+    if (!n) break;
+    for (int i = 0; hybrid_words[i]; i++)
+      if (!strcmp(w, hybrid_words[i])) return 1;
+    if (n >= 2 && w[n - 1] == 'h' && isdigit((unsigned char)w[n - 2])) {
+      size_t k = 0;
+      while (k < n - 1 && isdigit((unsigned char)w[k])) k++;
+      if (k == n - 1) return 1;
+    }
+  }
+  return 0;
+}
+
 static int kind_of(const char *code, tc_kind *k) {
   if (!strcmp(code, "A") || !strcmp(code, "SA")) *k = TC_AT;
   else if (!strcmp(code, "CVT") || !strcmp(code, "SCV")) *k = TC_CVT;
@@ -165,6 +199,9 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
   assert(r && fam && s && msg && fam->n == FAM_N);
   memset(s, 0, sizeof *s);
   if (r->err[0]) return snprintf(msg, TC_MSG, "%s", r->err), -1;
+  if (is_hybrid(r->model))
+    return snprintf(msg, TC_MSG, "row %d: '%s' is a hybrid by its name; alphasim tstcar builds "
+                    "conventional vehicles only", r->row, BD_QUOTE(r->model)), -1;
   if (kind_of(r->trans, &s->kind))
     return snprintf(msg, TC_MSG, "row %d: trans_type_code '%s' is not one alphasim tstcar "
                     "builds (A, SA, CVT, SCV, M, AM, AMS)", r->row, BD_QUOTE(r->trans)), -1;
@@ -195,7 +232,10 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
     s->ratio_source = best->name;
   }
   /* tire: N/V = top gear x axle x wheel rpm per mph, i.e. top x axle / radius is fixed */
-  const double top_per_radius = r->nv * 2 * M_PI / (TC_MPH * 60.0); /* overall ratio per m */
+  /* N/V 0 (unknown): ALPHA's engine speed at 60 mph for the displacement (the paper's final
+   * drive rule) */
+  const double nv = r->nv > 0 ? r->nv : n60_present(r->disp_L) / 60.0;
+  const double top_per_radius = nv * 2 * M_PI / (TC_MPH * 60.0); /* overall ratio per m */
   if (r->axle > 0) {
     s->final_drive = r->axle;
     s->radius_m = s->ratios[s->ngear - 1] * r->axle / top_per_radius;
@@ -209,7 +249,7 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
     s->radius_m = TC_RADIUS_DEFAULT;
     s->final_drive = top_per_radius * s->radius_m / s->ratios[s->ngear - 1];
   }
-  s->future = r->nv * 60.0 <= n60_present(r->disp_L) - TC_FUTURE_MARGIN_RPM;
+  s->future = nv * 60.0 <= n60_present(r->disp_L) - TC_FUTURE_MARGIN_RPM;
   s->tx_efficiency = kind_table[s->kind].eff;
   s->pump_scale = kind_table[s->kind].pump;
   s->shift_time_s = kind_table[s->kind].shift_s;
@@ -238,6 +278,7 @@ int tc_spec_sets(const tc_row *r, const tc_spec *s, const char *data_dir, char *
   ADD("C_target=%.17g[lbf/mph^2]", r->C_lbf_mph2);
   ADD("engine_map=%s/engines/%s", data_dir, s->fam->map);
   ADD("engine_scale=%.17g", s->scale);
+  ADD("fuel_factor=%.17g", s->fam->fuel_factor);
   ADD("map_max_torque=%.17g", s->fam->t_max_Nm);
   ADD("map_displacement=%.17g[L]", s->fam->disp_L);
   {

@@ -15,9 +15,12 @@ rows=$data/fleet/tstcar22_pairs_train.csv
 [ -f "$rows" ] || { echo "FAIL: no $rows"; exit 99; }
 
 # file lines (header = line 1): 238 Camry XLE/XSE 2.5 (the default vehicle's row), 3 BMW 330i
-# (SA8, RWD), a CVT and a manual picked by their codes
-cvt=$(awk -F, 'NR > 1 && $10 == "CVT" && $43 == "" { print NR; exit }' "$rows")
-man=$(awk -F, 'NR > 1 && $10 == "M" { print NR; exit }' "$rows")
+# (SA8, RWD), a CVT (not a suspected hybrid) and a manual picked by their codes; the file has
+# CRLF line ends, which tstcar accepts (kept for the CVT/manual search too)
+tr -d '\r' <"$rows" >"$tmp/all.csv"
+cvt=$(awk -F, 'NR > 1 && $10 == "CVT" && $43 == "" { print NR; exit }' "$tmp/all.csv")
+man=$(awk -F, 'NR > 1 && $10 == "M" { print NR; exit }' "$tmp/all.csv")
+[ -n "$cvt" ] && [ -n "$man" ] || { echo "FAIL: no CVT or manual row found"; exit 99; }
 { sed -n 1p "$rows"; sed -n "238p;3p;${cvt}p;${man}p" "$rows"; } >"$tmp/good.csv"
 
 "$ALPHASIM" tstcar "$tmp/good.csv" --data "$data" --json -j 1 >"$tmp/j1.json" 2>"$tmp/err"
@@ -30,7 +33,7 @@ cmp -s "$tmp/j1.json" "$tmp/j2.json" && ok "-j 1 and -j 2 byte-identical" \
   || ok "no progress on a non-terminal stderr"
 
 # measured combined = 0.55 FTP + 0.45 HWY from the rows themselves
-awk -F, 'NR > 1 { printf "%d %.6f\n", NR - 1, 0.55 * $26 + 0.45 * $33 }' "$tmp/good.csv" \
+tr -d '\r' <"$tmp/good.csv" | awk -F, 'NR > 1 { printf "%d %.6f\n", NR - 1, 0.55 * $26 + 0.45 * $33 }' \
   >"$tmp/meas"
 if command -v python3 >/dev/null 2>&1; then
   python3 - "$tmp/j1.json" "$tmp/meas" <<'PY' && ok "JSON structure; CO2 within tolerance of measured" || fail "JSON content"
