@@ -237,6 +237,7 @@ unit_tests += tests/unit/test_effects
 unit_tests += tests/unit/test_effect_table
 unit_tests += tests/unit/test_ports
 unit_tests += tests/unit/test_nan_check
+unit_tests += tests/unit/test_tstcar
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -270,6 +271,7 @@ tests_unit_test_effects_SOURCES = tests/unit/test_effects.c tests/unit/testlib.h
 tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit/testlib.h
 tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
 tests_unit_test_nan_check_SOURCES = tests/unit/test_nan_check.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
+tests_unit_test_tstcar_SOURCES = tests/unit/test_tstcar.c tests/unit/testlib.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)
 error_tests = \

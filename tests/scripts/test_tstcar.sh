@@ -21,7 +21,7 @@ tr -d '\r' <"$rows" >"$tmp/all.csv"
 cvt=$(awk -F, 'NR > 1 && $10 == "CVT" && $43 == "" { print NR; exit }' "$tmp/all.csv")
 man=$(awk -F, 'NR > 1 && $10 == "M" { print NR; exit }' "$tmp/all.csv")
 [ -n "$cvt" ] && [ -n "$man" ] || { echo "FAIL: no CVT or manual row found"; exit 99; }
-{ sed -n 1p "$rows"; sed -n "238p;3p;${cvt}p;${man}p" "$rows"; } >"$tmp/good.csv"
+{ for l in 1 238 3 "$cvt" "$man"; do sed -n "${l}p" "$rows"; done; } >"$tmp/good.csv"
 
 "$ALPHASIM" tstcar "$tmp/good.csv" --data "$data" --json -j 1 >"$tmp/j1.json" 2>"$tmp/err"
 st=$?
