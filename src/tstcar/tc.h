@@ -60,6 +60,7 @@ typedef struct tc_family {
   double p_max_W;             /* the map's highest WOT power (read from the map) */
   double t_max_Nm;            /* the map's highest WOT torque (read from the map) */
   double fuel_factor;         /* the family's fuel relative to the map (calibration) */
+  double resize_k;            /* extra fuel per |ln scale| (calibration) */
 } tc_family;
 
 typedef struct tc_families {
@@ -75,6 +76,7 @@ typedef struct tc_spec {
   tc_kind kind;
   const tc_family *fam;       /* engine family */
   double scale;               /* the engine's proportional scale */
+  double fuel_factor;         /* fuel x this (the family's calibration at this scale) */
   int ngear;
   double ratios[TC_MAX_GEARS];
   const char *ratio_source;   /* the ratio set's name */

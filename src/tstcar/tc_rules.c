@@ -18,17 +18,19 @@
 
 /* The maps of data/engines (displacements from data/engines/maps.txt), lowest specific
  * power first within each kind. */
-/* fuel_factor: the fuel of the family's engines in the fleet relative to the measured one, a
- * calibration on the shared rows (doc/tstcar.md): the A25A-FKS (40 % peak efficiency) is
- * better than the NA engines of 76-95 hp/L it stands for; the Mazda map's rows come out high. */
+/* The fuel of a family's engines in the fleet relative to its measured map (calibration on
+ * the shared rows, doc/tstcar.md): fuel x fuel_factor x (1 + resize_k x |ln scale|). The
+ * A25A-FKS (40 % peak efficiency) is exactly right only at its own size: the NA engines of
+ * 76-95 hp/L far from 2.5 L (V6, V8, small fours) use more fuel than it resized says; the
+ * rows on the Mazda map come out about 3 % high. */
 static const struct {
   const char *name, *map;
-  double disp_L, fuel_factor;
+  double disp_L, fuel_factor, resize_k;
 } family_table[] = {
-    {"Mazda 2.5 NA", "2018_Mazda_2.5L_Skyactiv-G_map.csv", 2.488, 0.97},
-    {"A25A-FKS 2.5 NA", "2018_Toyota_2.5L_A25A-FKS_map.csv", 2.487, 1.03},
-    {"Ford 1.6 turbo", "2013_Ford_1.6L_EcoBoost_map.csv", 1.596, 1.0},
-    {"Honda 1.5 turbo", "2016_Honda_1.5L_L15B7_map.csv", 1.498, 1.0},
+    {"Mazda 2.5 NA", "2018_Mazda_2.5L_Skyactiv-G_map.csv", 2.488, 0.97, 0},
+    {"A25A-FKS 2.5 NA", "2018_Toyota_2.5L_A25A-FKS_map.csv", 2.487, 1.0, 0.08},
+    {"Ford 1.6 turbo", "2013_Ford_1.6L_EcoBoost_map.csv", 1.596, 1.0, 0},
+    {"Honda 1.5 turbo", "2016_Honda_1.5L_L15B7_map.csv", 1.498, 1.0, 0},
 };
 enum { FAM_MAZDA, FAM_A25A, FAM_FORD, FAM_HONDA, FAM_N };
 
@@ -50,6 +52,7 @@ int tc_families_load(const char *data_dir, tc_families *fam, bd_err *e) {
     f->map = family_table[i].map;
     f->disp_L = family_table[i].disp_L;
     f->fuel_factor = family_table[i].fuel_factor;
+    f->resize_k = family_table[i].resize_k;
     for (int k = 0; k < c->nrows; k++) { /* SI: rad/s, N*m */
       const double w = bd_csv_at(c, k, cs), t = bd_csv_at(c, k, cw);
       if (w * t > f->p_max_W) f->p_max_W = w * t;
@@ -212,6 +215,7 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
   /* engine */
   s->fam = &fam->f[family_choose(r->rated_hp / r->disp_L)];
   s->scale = engine_scale(r, s->fam);
+  s->fuel_factor = s->fam->fuel_factor * (1 + s->fam->resize_k * fabs(log(s->scale)));
   /* gearbox */
   if (s->kind == TC_CVT) {
     s->ngear = TC_CVT_STEPS;
@@ -278,7 +282,7 @@ int tc_spec_sets(const tc_row *r, const tc_spec *s, const char *data_dir, char *
   ADD("C_target=%.17g[lbf/mph^2]", r->C_lbf_mph2);
   ADD("engine_map=%s/engines/%s", data_dir, s->fam->map);
   ADD("engine_scale=%.17g", s->scale);
-  ADD("fuel_factor=%.17g", s->fam->fuel_factor);
+  ADD("fuel_factor=%.17g", s->fuel_factor);
   ADD("map_max_torque=%.17g", s->fam->t_max_Nm);
   ADD("map_displacement=%.17g[L]", s->fam->disp_L);
   {
