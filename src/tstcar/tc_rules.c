@@ -95,6 +95,7 @@ typedef struct ratio_set {
   double r[TC_MAX_GEARS];
 } ratio_set;
 static const ratio_set ratio_sets[] = {
+    {4, -1, "GM 4L60-E 4AT", {3.06, 1.62, 1.00, 0.70}},
     {5, -1, "Toyota A750 5AT", {3.520, 2.042, 1.400, 1.000, 0.716}},
     {6, -1, "GM 6T40 6AT", {4.584, 2.964, 1.912, 1.446, 1.000, 0.746}},
     {7, -1, "Mercedes 7G-Tronic 7AT", {4.377, 2.859, 1.921, 1.368, 1.000, 0.820, 0.728}},
@@ -189,13 +190,24 @@ static int is_hybrid(const char *model) {
   return 0;
 }
 
+/* The test car list's codes, and the fuel economy guide's spellings of the same kinds (AV,
+ * AV-S: variable ratio; AM-S: automated manual with select shift; S: select shift). */
+static const struct {
+  const char *code;
+  tc_kind kind;
+} kind_codes[] = {
+    {"A", TC_AT},    {"SA", TC_AT},   {"S", TC_AT},      {"CVT", TC_CVT}, {"SCV", TC_CVT},
+    {"AV", TC_CVT},  {"AV-S", TC_CVT}, {"AVS", TC_CVT},  {"M", TC_MT},    {"AM", TC_DCT},
+    {"AMS", TC_DCT}, {"AM-S", TC_DCT},
+};
+
 static int kind_of(const char *code, tc_kind *k) {
-  if (!strcmp(code, "A") || !strcmp(code, "SA")) *k = TC_AT;
-  else if (!strcmp(code, "CVT") || !strcmp(code, "SCV")) *k = TC_CVT;
-  else if (!strcmp(code, "M")) *k = TC_MT;
-  else if (!strcmp(code, "AM") || !strcmp(code, "AMS")) *k = TC_DCT;
-  else return -1;
-  return 0;
+  for (size_t i = 0; i < sizeof kind_codes / sizeof kind_codes[0]; i++)
+    if (!strcmp(code, kind_codes[i].code)) {
+      *k = kind_codes[i].kind;
+      return 0;
+    }
+  return -1;
 }
 
 int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *msg) {
@@ -207,7 +219,7 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
                     "conventional vehicles only", r->row, BD_QUOTE(r->model)), -1;
   if (kind_of(r->trans, &s->kind))
     return snprintf(msg, TC_MSG, "row %d: trans_type_code '%s' is not one alphasim tstcar "
-                    "builds (A, SA, CVT, SCV, M, AM, AMS)", r->row, BD_QUOTE(r->trans)), -1;
+                    "builds (A, SA, S, CVT, SCV, AV, AV-S, M, AM, AMS, AM-S)", r->row, BD_QUOTE(r->trans)), -1;
   const int rwd = !strcmp(r->drive, "R"), awd = !strcmp(r->drive, "A") || !strcmp(r->drive, "4");
   if (!rwd && !awd && strcmp(r->drive, "F"))
     return snprintf(msg, TC_MSG, "row %d: drive_code '%s' is not F, R, A or 4", r->row,
@@ -230,7 +242,7 @@ int tc_rules_apply(const tc_row *r, const tc_families *fam, tc_spec *s, char *ms
     }
     if (!best)
       return snprintf(msg, TC_MSG, "row %d: no %d-speed gear ratio set (alphasim tstcar has "
-                      "5 to 10 speeds)", r->row, r->gears), -1;
+                      "4 to 10 speeds)", r->row, r->gears), -1;
     s->ngear = best->n;
     memcpy(s->ratios, best->r, sizeof(double) * (size_t)best->n);
     s->ratio_source = best->name;

@@ -89,6 +89,15 @@ for i in (0, 3):
 PY
 fi
 
+# the generic vehicle with its defaults is the Camry of camry_2018.xml, result for result
+"$ALPHASIM" test "$top_srcdir/diagrams/vehicles/tstcar_generic.xml" --data "$data" -c combined \
+  --json 2>"$tmp/err" | sed 's/tstcar_generic/camry_2018/g' >"$tmp/g.json"
+"$ALPHASIM" test "$top_srcdir/diagrams/vehicles/camry_2018.xml" --data "$data" -c combined \
+  --json >"$tmp/c.json" 2>>"$tmp/err"
+[ -s "$tmp/c.json" ] && cmp -s "$tmp/g.json" "$tmp/c.json" \
+  && ok "tstcar_generic.xml with its defaults = camry_2018.xml (JSON identical)" \
+  || fail "tstcar_generic.xml differs from camry_2018.xml: $(diff "$tmp/g.json" "$tmp/c.json" | head -4)"
+
 # unusable input: exit 2, nothing on stdout
 "$ALPHASIM" tstcar "$tmp/none.csv" --data "$data" >"$tmp/o" 2>"$tmp/err"
 st=$?

@@ -114,9 +114,13 @@ static void rules(const tc_families *fam) {
   CHECK(tc_rules_apply(&r, fam, &s, msg) == -1);
   CHECK_HAS(msg, "trans_type_code 'X'");
   r = camry();
-  r.gears = 4;
+  r.gears = 3;
   CHECK(tc_rules_apply(&r, fam, &s, msg) == -1);
-  CHECK_HAS(msg, "no 4-speed");
+  CHECK_HAS(msg, "no 3-speed");
+  r.gears = 4;
+  CHECK(tc_rules_apply(&r, fam, &s, msg) == 0);
+  strcpy(r.trans, "AV-S");
+  CHECK(tc_rules_apply(&r, fam, &s, msg) == 0 && s.kind == TC_CVT);
 }
 
 static void write_text(const char *path, const char *text) {
