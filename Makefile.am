@@ -2,7 +2,7 @@
 ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/bd -I$(srcdir)/src/proc -I$(srcdir)/src/engine -I$(srcdir)/src/plot \
-	-I$(srcdir)/src/fleet -I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
+	-I$(srcdir)/src/fleet -I$(srcdir)/src/tstcar -I$(srcdir)/src/cli -I$(srcdir)/blocks -I$(builddir)
 AM_CFLAGS = -std=c11 -D_GNU_SOURCE -pthread -Wall -Wextra -Wshadow -Wstrict-prototypes \
 	-Wno-missing-field-initializers \
 	$(XML_CFLAGS) $(GSL_CFLAGS) $(GV_CFLAGS) $(SAN_CFLAGS)
@@ -88,6 +88,12 @@ libalphasim_a_SOURCES += src/fleet/fl.h
 libalphasim_a_SOURCES += src/fleet/fl_trans.c
 libalphasim_a_SOURCES += src/fleet/fl_fd.c
 libalphasim_a_SOURCES += src/fleet/fl_roadload.c
+# test-car-list rows as vehicles (src/tstcar, prefix tc_): one line per file
+libalphasim_a_SOURCES += src/tstcar/tc.h
+libalphasim_a_SOURCES += src/tstcar/tc_rows.c
+libalphasim_a_SOURCES += src/tstcar/tc_rules.c
+libalphasim_a_SOURCES += src/tstcar/tc_run.c
+libalphasim_a_SOURCES += src/tstcar/tc_report.c
 # block library: one line per file (merge-friendly)
 libalphasim_a_SOURCES += blocks/blocks.h
 libalphasim_a_SOURCES += blocks/core/abs.c
@@ -190,6 +196,7 @@ alphasim_SOURCES += src/cli/cmd_diagnose.c
 alphasim_SOURCES += src/cli/cmd_synth.c
 alphasim_SOURCES += src/cli/cmd_engine.c
 alphasim_SOURCES += src/cli/cmd_fleet.c
+alphasim_SOURCES += src/cli/cmd_tstcar.c
 # where the commands look for data/ when neither --data nor ALPHASIM_DATA is given: the
 # installed copy, else the source tree (for runs from a build directory)
 alphasim_CPPFLAGS = $(AM_CPPFLAGS) -DALPHASIM_DATADIR='"$(pkgdatadir)/data"' \
@@ -245,6 +252,7 @@ unit_tests += tests/unit/test_effect_table
 unit_tests += tests/unit/test_ports
 unit_tests += tests/unit/test_nan_check
 unit_tests += tests/unit/test_fleet
+unit_tests += tests/unit/test_tstcar
 check_PROGRAMS = $(unit_tests)
 tests_unit_test_units_SOURCES = tests/unit/test_units.c tests/unit/testlib.h
 tests_unit_test_expr_SOURCES = tests/unit/test_expr.c tests/unit/testlib.h
@@ -280,6 +288,7 @@ tests_unit_test_effect_table_SOURCES = tests/unit/test_effect_table.c tests/unit
 tests_unit_test_ports_SOURCES = tests/unit/test_ports.c tests/unit/testlib.h
 tests_unit_test_fleet_SOURCES = tests/unit/test_fleet.c tests/unit/testlib.h
 tests_unit_test_nan_check_SOURCES = tests/unit/test_nan_check.c tests/unit/testlib.h tests/unit/testsim.h tests/unit/testblk.h
+tests_unit_test_tstcar_SOURCES = tests/unit/test_tstcar.c tests/unit/testlib.h
 
 # bad input: one mistake per file, each its own test (see tests/scripts/check-error.sh)
 error_tests = \
@@ -350,6 +359,7 @@ script_tests += tests/scripts/test_private_data.sh
 script_tests += tests/scripts/test_limits.sh
 script_tests += tests/scripts/test_output_safety.sh
 script_tests += tests/scripts/test_fleet.sh
+script_tests += tests/scripts/test_tstcar.sh
 
 # diagram regression cases: one line per case; `make regen-refs` writes a new case's first
 # reference.csv (see doc/regression.md)
@@ -472,10 +482,14 @@ bench-callgrind: bench/bench_runtime$(EXEEXT) bench/diagram.xml
 # HWFET and US06, step convergence, CO2 x CFR mpg, and fuel against the measured Argonne
 # tests; writes validate/report.md and validate/camry_fuel_rate.png, exits 1 on a missed floor.
 # The fleet issue's Table 7 roadload floor on the six exemplars (doc/fleet.md):
-# validate/fleet_roadload.md.
+# validate/fleet_roadload.md. Also the tstcar floor (median |combined CO2 error| <= 5 % on the
+# shared test-car-list rows, written into doc/tstcar.md; several minutes).
 EXTRA_PROGRAMS += tests/validate/validate_vehicle
 tests_validate_validate_vehicle_SOURCES = tests/validate/validate_vehicle.c
-CLEANFILES += validate/report.md validate/camry_fuel_rate.png validate/fleet_roadload.md
+CLEANFILES += validate/report.md validate/camry_fuel_rate.png validate/fleet_roadload.md \
+	validate/tstcar.txt validate/tstcar.err validate/tstcar_block.md validate/tstcar_doc.md
+# threads of the tstcar floor (all 285 shared test-car-list rows; doc/tstcar.md)
+TSTCAR_JOBS = 2
 validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	@$(MKDIR_P) validate; st=0; \
 	tests/validate/validate_vehicle --vehicle $(srcdir)/diagrams/vehicles/camry_2018.xml \
@@ -489,6 +503,8 @@ validate: tests/validate/validate_vehicle$(EXEEXT) alphasim$(EXEEXT)
 	  $(abs_top_srcdir) validate/engine_scaling || st=1; \
 	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
 	  ./alphasim$(EXEEXT) $(srcdir) validate || st=1; \
+	$(SHELL) $(srcdir)/tests/validate/validate_tstcar.sh ./alphasim$(EXEEXT) $(srcdir) \
+	  validate $(TSTCAR_JOBS) || st=1; \
 	exit $$st
 
 # The engine-scaling comparison alone (doc/engine-scaling.md): validate/engine_scaling/report.md
@@ -503,6 +519,12 @@ validate-fleet: alphasim$(EXEEXT)
 	ALPHASIM_DATA=$(abs_srcdir)/data python3 $(srcdir)/tests/validate/validate_fleet_roadload.py \
 	  ./alphasim$(EXEEXT) $(srcdir) validate
 .PHONY: validate-fleet
+
+# the tstcar floor alone
+validate-tstcar: alphasim$(EXEEXT)
+	@$(SHELL) $(srcdir)/tests/validate/validate_tstcar.sh ./alphasim$(EXEEXT) $(srcdir) \
+	  validate $(TSTCAR_JOBS)
+.PHONY: validate-tstcar
 
 # The diagnosed default vehicle: `alphasim diagnose` of the Camry against the cold FTP
 # (61811011), validated on the warm UDDS (61811012); tests/scripts/test_diagnosed_camry.sh
@@ -519,7 +541,7 @@ update-diagnosed: alphasim$(EXEEXT)
 EXTRA_DIST = autogen.sh README.md doc diagrams data tests/errors tests/diagrams tests/proc tests/fuzz \
 	tests/results \
 	tests/scripts tests/lsan.supp tests/diagnose tests/validate/validate_diagnose.py \
-	tests/validate/validate_engine_scaling.py \
+	tests/validate/validate_engine_scaling.py tests/validate/validate_tstcar.sh \
 	tests/validate/validate_diagnosed_camry.sh tests/validate/validate_fleet_roadload.py
 
 # Test logs of an in-tree build are left out: in the tarball they would look up to date to a

@@ -41,6 +41,8 @@ static const cli_cmd commands[] = {
     {"fleet", "final-drive [ROWS.csv] [--plot OUT.png] | trans ... | roadload ...",
      "the paper's fleet rules: final drive fit, transmission scaling, roadload packages",
      cmd_fleet},
+    {"tstcar", "ROWS.csv [--json] [-j N] [options]",
+     "simulate EPA test-car-list rows as generic vehicles over FTP and HWFET", cmd_tstcar},
     {NULL, NULL, NULL, NULL},
 };
 
@@ -48,7 +50,8 @@ static void usage(FILE *f) {
   fprintf(f, "usage: alphasim COMMAND [ARGS]\n\ncommands:\n");
   for (const cli_cmd *c = commands; c->name; c++) fprintf(f, "  %-8s %s\n", c->name, c->summary);
   fprintf(f, "\n'alphasim COMMAND --help' or 'alphasim help COMMAND' describes a command.\n"
-             "Exit status: 0 success, 1 a comparison failed, 2 an error.\n");
+             "Exit status: 0 success, 1 a comparison failed (tstcar: some rows failed), 2 an "
+             "error.\n");
 }
 
 int cli_error(const bd_err *e) {
