@@ -417,7 +417,7 @@ clean-local:
 # finding. Shorter or longer: make fuzz FUZZ_TIME=5; one harness: make fuzz FUZZ_HARNESSES=expr.
 FUZZ_TIME = 20
 FUZZ_MAX_LEN = 1048576
-FUZZ_HARNESSES = netlist expr units csv
+FUZZ_HARNESSES = netlist expr units csv json
 fuzz: $(nodist_libalphasim_a_SOURCES)
 	@if test -z "$(FUZZ_CC)"; then \
 	  echo "fuzz: clang with libFuzzer is missing: configure found none (Debian: apt-get install clang libclang-rt-dev, then rerun ./configure)"; \

@@ -4,7 +4,7 @@
 # Environment (set by the Makefile): FUZZ_CC, FUZZ_CFLAGS (library include flags), FUZZ_LIBS,
 # FUZZ_SOURCES (the library's sources, relative to top_srcdir), FUZZ_GENERATED (generated
 # sources, relative to the build directory), top_srcdir, FUZZ_TIME, FUZZ_MAX_LEN, FUZZ_JOBS.
-# Arguments: the harnesses to run (netlist expr units csv). Everything it writes goes under
+# Arguments: the harnesses to run (netlist expr units csv json). Everything it writes goes under
 # tests/fuzz/out/ of the build directory: obj/ and bin/ (the build), work/HARNESS/ (inputs the
 # run found interesting; the committed corpus is only read), findings/ (crash, leak and timeout
 # inputs). Prints one "PASS:"/"FAIL:" line per harness and an automake-style summary

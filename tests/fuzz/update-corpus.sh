@@ -2,12 +2,13 @@
 # update-corpus.sh: rewrite the committed seed corpus tests/fuzz/corpus/<harness>/ from the
 # source tree: every diagram under diagrams/ and tests/errors/ (netlist), the parameter values
 # of those diagrams plus a few hand-written expressions (expr), their units and the headers of
-# the data files (units), and a few small data files (csv). Run from anywhere; keep it < 2 MB.
+# the data files (units), a few small data files (csv) and JSON results (json). Run from
+# anywhere; keep it < 2 MB.
 set -eu
 top=$(cd "$(dirname "$0")/../.." && pwd)
 c=$top/tests/fuzz/corpus
 rm -rf "$c"
-mkdir -p "$c/netlist" "$c/expr" "$c/units" "$c/csv"
+mkdir -p "$c/netlist" "$c/expr" "$c/units" "$c/csv" "$c/json"
 cd "$top"
 xmls=$(find diagrams tests/errors -name '*.xml' | LC_ALL=C sort)
 for f in $xmls; do cp "$f" "$c/netlist/$(printf '%s' "$f" | tr '/' '_')"; done
@@ -44,4 +45,8 @@ for f in data/fuels.csv data/cycles/hwfet_mph.csv data/transmissions/*.csv \
          tests/errors/data/*.csv; do
   cp "$f" "$c/csv/$(printf '%s' "$f" | tr '/' '_')"
 done
+# JSON results (compare A.json B.json): a shipped vehicle's pinned results and hand cases
+cp tests/results/camry_2018_hwfet.json "$c/json/camry_hwfet.json"
+printf '{"a": [1, 2.5e-3, null, true, "x\\u00e9"], "b": {"c": -0}}' >"$c/json/small.json"
+printf '[[[[[[1]]]]]]' >"$c/json/nested.json"
 du -sh "$c"
