@@ -27,7 +27,10 @@ static const char test_help[] =
     "and US06, the combined result and the audits. Nothing is printed or written unless every\n"
     "run succeeds.\n\n"
     "  -c, --cycle LIST       tests to run, comma-separated: ftp, hwfet, us06, combined\n"
-    "                         (= ftp,hwfet and their 55/45 combination), perf, or all\n"
+    "                         (= ftp,hwfet and their 55/45 combination), perf, or all; and\n"
+    "                         one speed trace FILE.csv of your own (time and speed columns\n"
+    "                         with units, as data/cycles/: one warm run over the whole trace,\n"
+    "                         the same table; JSON key 'cycle')\n"
     "      --json             print the results as JSON (schema in doc/procedures.md)\n"
     "  -a, --audit            print each test's energy audit (default when no --cycle)\n"
     "      --vintage V        cold-start adjustment of the FTP, paper Table 6: past, present\n"
@@ -54,24 +57,37 @@ static const char test_help[] =
     "The vehicle diagram has a root parameter 'cycle' (the procedures set it to each cycle's\n"
     "CSV), one test_meter block and optionally one energy_audit block (doc/procedures.md).\n";
 
-/* Parse a --cycle list into want[PR_NTEST] and *combined. */
-static int parse_cycles(const char *list, int *want, int *combined) {
+/* Parse a --cycle list into want[PR_NTEST] and *combined; a name ending in .csv is a speed
+ * trace of the user's (*file, at most one). */
+static int parse_cycles(const char *list, int *want, int *combined, char **file) {
   char *buf = strdup(list);
   if (!buf) return cli_usage_error("test", "out of memory");
   int rc = 0, n = 0;
   for (char *sv = NULL, *tok = strtok_r(buf, ", ", &sv); tok; tok = strtok_r(NULL, ", ", &sv)) {
     n++;
     const pr_test_def *d = pr_test_find(tok);
+    const size_t tl = strlen(tok);
     if (d) {
       want[d->id] = 1;
+    } else if (tl > 4 && !strcasecmp(tok + tl - 4, ".csv")) {
+      if (*file) {
+        rc = cli_usage_error("test", "--cycle: one speed trace at a time ('%s', then '%s')", *file,
+                             tok);
+        break;
+      }
+      if (!(*file = strdup(tok))) {
+        rc = cli_usage_error("test", "out of memory");
+        break;
+      }
+      want[PR_CYCLE] = 1;
     } else if (!strcmp(tok, "combined")) {
       *combined = want[PR_FTP] = want[PR_HWFET] = 1;
     } else if (!strcmp(tok, "all")) {
-      for (int i = 0; i < PR_NTEST; i++) want[i] = 1;
+      for (int i = 0; i < PR_NTEST; i++) want[i] |= i != PR_CYCLE;
       *combined = 1;
     } else {
       rc = cli_usage_error("test", "--cycle: unknown test '%s' (ftp, hwfet, us06, combined, "
-                           "perf, all)", tok);
+                           "perf, all, or a speed trace FILE.csv)", tok);
       break;
     }
   }
@@ -89,7 +105,7 @@ static int series_files(const pr_opts *o, const int *want, int step, const cli_i
   final.series_suffix = "";
   for (int id = 0; id < PR_NTEST; id++) {
     if (!want[id]) continue;
-    for (int k = 0; k < pr_tests[id].nrun; k++) {
+    for (int k = 0; k < pr_test_def_of(o, (pr_test_id)id)->nrun; k++) {
       char *tmp = pr_series_path(o, (pr_test_id)id, k), *dst = pr_series_path(&final, id, k);
       if (!tmp || !dst) {
         rc = -1;
@@ -144,11 +160,11 @@ static int draw_plots(const pr_opts *o, const int *want, const char *vehicle,
   int rc = 0;
   for (int id = 0; id < PR_NTEST && !rc; id++) {
     if (!want[id]) continue;
-    for (int k = 0; k < pr_tests[id].nrun && !rc; k++) {
+    for (int k = 0; k < pr_test_def_of(o, (pr_test_id)id)->nrun && !rc; k++) {
       char *csv = pr_series_path(&final, (pr_test_id)id, k);
       if (!csv) return -1;
       /* the title: vehicle, test, run and result; the run's phases as marks */
-      const pr_test_def *td = &pr_tests[id];
+      const pr_test_def *td = pr_test_def_of(o, (pr_test_id)id);
       const char *vb = strrchr(vehicle, '/') ? strrchr(vehicle, '/') + 1 : vehicle;
       const size_t vl = strlen(vb) > 4 && !strcmp(vb + strlen(vb) - 4, ".xml") ? strlen(vb) - 4
                                                                                : strlen(vb);
@@ -172,7 +188,7 @@ static int draw_plots(const pr_opts *o, const int *want, const char *vehicle,
       for (size_t j = 0; j < sizeof kinds / sizeof kinds[0] && !rc; j++) {
         if (j == 3 && !map) continue;
         char out[4096], tj[640];
-        snprintf(out, sizeof out, "%s/%s_%s.png", dir, pr_tests[id].run_name[k], kinds[j]);
+        snprintf(out, sizeof out, "%s/%s_%s.png", dir, td->run_name[k], kinds[j]);
         snprintf(tj, sizeof tj, "%s (%s)", title, what[j]);
         /* the operating points have no time axis: the map instead of the marks */
         char *args[] = {"plot", csv, "-o", out, "--kind", (char *)kinds[j], "--title", tj,
@@ -204,6 +220,9 @@ int cmd_test(int argc, char **argv) {
   cli_strs set = {0}, logs = {0};
   cli_inputs prov_in = {0};
   const char *made_dir = NULL; /* --plots DIR made by this command */
+  char *cycle_file = NULL;      /* --cycle FILE.csv: a speed trace of the user's */
+  pr_test_def cycle_def;        /* ... its test */
+  char cycle_name[256];
   pr_results *res = NULL;
   char suffix[64];
   pr_opts po = {0};
@@ -213,7 +232,7 @@ int cmd_test(int argc, char **argv) {
     switch (ch) {
       case 'c':
         any_cycle = 1;
-        if (parse_cycles(optarg, want, &combined)) goto out;
+        if (parse_cycles(optarg, want, &combined, &cycle_file)) goto out;
         break;
       case 1: json = 1; break;
       case 'a': audit = 1; break;
@@ -336,9 +355,12 @@ int cmd_test(int argc, char **argv) {
   cli_inputs_add_diagram(&prov_in, vehicle, &set);
   cli_inputs_add(&prov_in, fuels);
   for (int id = 0; id < PR_NTEST; id++) {
-    if (!want[id] || !pr_tests[id].cycle_file) continue;
+    if (!want[id] || (!pr_tests[id].cycle_file && id != PR_CYCLE)) continue;
     char cyc[4096];
-    snprintf(cyc, sizeof cyc, "%s/%s", data, pr_tests[id].cycle_file);
+    if (id == PR_CYCLE)
+      snprintf(cyc, sizeof cyc, "%s", cycle_file);
+    else
+      snprintf(cyc, sizeof cyc, "%s/%s", data, pr_tests[id].cycle_file);
     int dup = 0;
     for (int i = 0; i < prov_in.n; i++) dup |= !strcmp(prov_in.v[i], cyc);
     if (!dup) cli_inputs_add(&prov_in, cyc);
@@ -354,6 +376,14 @@ int cmd_test(int argc, char **argv) {
   po.vintage = vintage;
   po.series_dir = series;
   po.series_suffix = suffix;
+  if (cycle_file) { /* before anything runs: a trace that is no cycle is bad input */
+    if (pr_cycle_def(cycle_file, &cycle_def, cycle_name, sizeof cycle_name, &e)) {
+      rc = cli_error(&e);
+      goto out;
+    }
+    po.cycle_def = &cycle_def;
+    po.cycle_path = cycle_file;
+  }
   pr_vehicle veh = {vehicle, bk_registry, set.v, set.n};
   veh.log = logs.v;
   veh.nlog = logs.n;
@@ -363,6 +393,7 @@ int cmd_test(int argc, char **argv) {
     cli_inputs in = {0};
     cli_inputs_add_diagram(&in, vehicle, &set);
     cli_inputs_add(&in, fuels);
+    if (cycle_file) cli_inputs_add(&in, cycle_file); /* a series named as the trace: refused */
     series_started = 1;
     const int refused = series_files(&po, want, 0, &in);
     cli_inputs_free(&in);
@@ -410,6 +441,7 @@ out:
   cli_strs_free(&set);
   cli_strs_free(&logs);
   cli_inputs_free(&prov_in);
+  free(cycle_file);
   if (made_dir && rc != CLI_OK) rmdir(made_dir); /* only when empty */
   return rc;
 }

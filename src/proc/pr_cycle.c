@@ -4,8 +4,10 @@
 
 #include <assert.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "bd_csv.h"
 #include "pr_fuel.h"
@@ -31,13 +33,35 @@ const pr_test_def pr_tests[PR_NTEST] = {
     [PR_US06] = {PR_US06, "us06", "US06", "cycles/us06_mph.csv", 600, 1, {600}, {"us06"}, 2,
                  {{"city", 0, 2, {{0, 130}, {495, 600}}},
                   {"highway", 0, 1, {{130, 495}}}}},
+    /* a placeholder: the run's own definition is pr_cycle_def()'s */
+    [PR_CYCLE] = {PR_CYCLE, "cycle", "cycle", NULL, 0, 1, {0}, {"cycle"}, 1,
+                  {{"cycle", 0, 1, {{0, 0}}}}},
     [PR_PERF] = {PR_PERF, "perf", "performance", NULL, 0, 1, {0}, {"perf"}, 0, {{0}}},
 };
 
 const pr_test_def *pr_test_find(const char *key) {
   for (int i = 0; i < PR_NTEST; i++)
-    if (!strcmp(pr_tests[i].key, key)) return &pr_tests[i];
+    if (i != PR_CYCLE && !strcmp(pr_tests[i].key, key)) return &pr_tests[i];
   return NULL;
+}
+
+int pr_cycle_def(const char *path, pr_test_def *d, char *name, size_t n, bd_err *e) {
+  pr_cycle c = {0};
+  if (pr_cycle_read(path, &c, e)) return -1;
+  const double end = pr_cycle_end_s(&c);
+  pr_cycle_free(&c);
+  if (!(end > 0)) return bd_err_set(e, path, 0, "the cycle has no time after 0 s");
+  const char *b = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+  size_t l = strlen(b);
+  if (l > 4 && !strcasecmp(b + l - 4, ".csv")) l -= 4;
+  snprintf(name, n, "%.*s", (int)l, b);
+  *d = pr_tests[PR_CYCLE];
+  d->title = name;
+  d->cycle_end_s = end;
+  d->run_end_s[0] = end;
+  d->run_name[0] = name;
+  d->phase[0].seg[0].t1_s = end;
+  return 0;
 }
 
 void pr_cycle_free(pr_cycle *c) {

@@ -2,6 +2,8 @@
 #ifndef PR_CYCLE_H
 #define PR_CYCLE_H
 
+#include <stddef.h>
+
 #include "bd_err.h"
 
 /* ---- drive cycle files -------------------------------------------------------------------- */
@@ -26,7 +28,9 @@ double pr_cycle_distance_m(const pr_cycle *c, double t0_s, double t1_s);
 
 /* ---- tests and their phases --------------------------------------------------------------- */
 
-typedef enum pr_test_id { PR_FTP, PR_HWFET, PR_US06, PR_PERF, PR_NTEST } pr_test_id;
+/* PR_CYCLE: any speed trace the user gives (`alphasim test --cycle FILE.csv`): one warm run,
+ * one phase over the whole trace; its definition is made at run time (pr_opts.cycle_def). */
+typedef enum pr_test_id { PR_FTP, PR_HWFET, PR_US06, PR_CYCLE, PR_PERF, PR_NTEST } pr_test_id;
 
 #define PR_MAX_SEG 2
 #define PR_MAX_PHASE 3
@@ -62,6 +66,10 @@ typedef struct pr_test_def {
 extern const pr_test_def pr_tests[PR_NTEST];
 /* A test by key ("ftp"); NULL if unknown. */
 const pr_test_def *pr_test_find(const char *key);
+/* The definition of the PR_CYCLE test on the speed trace at path (a cycle CSV as pr_cycle_read
+ * reads it): titled and named by the file's name without .csv (into name, n bytes), one run
+ * and one phase from 0 to its last time. -1 with e set when the file is not a cycle. */
+int pr_cycle_def(const char *path, pr_test_def *d, char *name, size_t n, bd_err *e);
 
 /* Every run starts before the schedule, as ALPHA's do, so that the model settles; the
  * pre-roll belongs to no phase. */

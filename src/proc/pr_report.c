@@ -64,7 +64,7 @@ static void seg_text(const pr_phase *p, char *buf, size_t n) {
 }
 
 static void print_test(FILE *f, const pr_test_result *r, const char *weight_note) {
-  const pr_test_def *d = &pr_tests[r->id];
+  const pr_test_def *d = r->def ? r->def : &pr_tests[r->id];
   const int n = r->nphase, with_total = n > 1, with_w = r->id == PR_FTP;
   const pr_phase *tot = with_total ? &r->total : NULL;
   const double W = NAN;
@@ -134,7 +134,7 @@ void pr_report_print(FILE *f, const pr_results *res, int audits) {
   static const char *notes[PR_NTEST] = {
       "weighted: 0.43 x (bag1 + bag2) + 0.57 x (bag3 + bag2), per mile (40 CFR 1066.605); "
       "mpg harmonic",
-      NULL, "US06 city = 0-130 s and 495-600 s, highway = 130-495 s", NULL};
+      NULL, "US06 city = 0-130 s and 495-600 s, highway = 130-495 s", NULL, NULL};
   for (int id = 0; id < PR_PERF; id++) {
     const pr_test_result *r = &res->test[id];
     if (!r->done) continue;
@@ -148,7 +148,7 @@ void pr_report_print(FILE *f, const pr_results *res, int audits) {
                                            "test as charge-balanced)" : "");
     }
     if (audits && r->has_audit) {
-      pr_audit_print(f, &r->audit, pr_tests[id].title);
+      pr_audit_print(f, &r->audit, r->def ? r->def->title : pr_tests[id].title);
       fputc('\n', f);
     }
   }
@@ -404,7 +404,7 @@ void pr_report_json(FILE *f, const pr_results *res) {
     int fr = 1;
     fputc('{', f);
     jkey(f, 6, &fr, "title");
-    jstr(f, pr_tests[id].title);
+    jstr(f, r->def ? r->def->title : pr_tests[id].title);
     if (id == PR_PERF) {
       const pr_perf *p = &r->perf;
       jkv(f, 6, &fr, "t_0_30_mph_s", p->t_0_30_s);

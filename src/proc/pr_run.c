@@ -308,12 +308,18 @@ double pr_run_soak_s(pr_test_id id, int run) {
   return 0;
 }
 
+const pr_test_def *pr_test_def_of(const pr_opts *o, pr_test_id id) {
+  assert(id >= 0 && id < PR_NTEST);
+  return id == PR_CYCLE && o && o->cycle_def ? o->cycle_def : &pr_tests[id];
+}
+
 char *pr_series_path(const pr_opts *o, pr_test_id id, int run) {
-  assert(o->series_dir && run < pr_tests[id].nrun);
+  const pr_test_def *d = pr_test_def_of(o, id);
+  assert(o->series_dir && run < d->nrun);
   const char *sfx = o->series_suffix ? o->series_suffix : "";
-  size_t n = strlen(o->series_dir) + strlen(pr_tests[id].run_name[run]) + strlen(sfx) + 8;
+  size_t n = strlen(o->series_dir) + strlen(d->run_name[run]) + strlen(sfx) + 8;
   char *p = malloc(n);
-  if (p) snprintf(p, n, "%s/%s.csv%s", o->series_dir, pr_tests[id].run_name[run], sfx);
+  if (p) snprintf(p, n, "%s/%s.csv%s", o->series_dir, d->run_name[run], sfx);
   return p;
 }
 
@@ -393,14 +399,17 @@ int pr_run_test(const pr_vehicle *v, pr_test_id id, const pr_opts *o, pr_test_re
   memset(r, 0, sizeof *r);
   r->id = id;
   if (id == PR_PERF) return run_perf(v, o, r, e);
-  const pr_test_def *d = &pr_tests[id];
+  if (id == PR_CYCLE && !(o->cycle_def && o->cycle_path))
+    return bd_err_set(e, NULL, 0, "the cycle test needs its trace (--cycle FILE.csv)");
+  const pr_test_def *d = pr_test_def_of(o, id);
+  r->def = d;
   pr_cycle cyc = {0};
   pr_model *pm = NULL;
   pr_run run = {0};
   char *series = NULL;
   const char **set = NULL; /* the user's overrides and the run's soak */
   int rc = -1;
-  char *cycle_path = join(o->data_dir, d->cycle_file);
+  char *cycle_path = id == PR_CYCLE ? strdup(o->cycle_path) : join(o->data_dir, d->cycle_file);
   if (!cycle_path) goto oom;
   if (pr_cycle_read(cycle_path, &cyc, e)) goto done;
   if (pr_cycle_end_s(&cyc) < d->cycle_end_s) {

@@ -68,7 +68,12 @@ typedef struct pr_opts {
                                  (its test_meter's vintage parameter) */
   const char *series_dir;     /* NULL: no time series */
   const char *series_suffix;  /* appended to each series file name ("" for none) */
+  const pr_test_def *cycle_def; /* PR_CYCLE: its definition (pr_cycle_def) */
+  const char *cycle_path;     /* ... and its trace, as given (not under data_dir) */
 } pr_opts;
+
+/* The definition of test id in a run with options o (PR_CYCLE: o's). */
+const pr_test_def *pr_test_def_of(const pr_opts *o, pr_test_id id);
 
 /* Series file of run `run` of test id: DIR/<run name>.csv<suffix> (malloc'd). */
 char *pr_series_path(const pr_opts *o, pr_test_id id, int run);

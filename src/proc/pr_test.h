@@ -121,6 +121,7 @@ void pr_perf_extract(const pr_trace *tr, double t_launch_s, pr_perf *p);
 
 typedef struct pr_test_result {
   pr_test_id id;
+  const pr_test_def *def;   /* its definition (PR_CYCLE: the run's own; NULL: pr_tests[id]) */
   int done;                 /* the test was run */
   int nphase;
   pr_phase phase[PR_MAX_PHASE];

@@ -104,6 +104,39 @@ done
 [ $? -eq 2 ] && grep -q 'not a directory' "$tmp/err" && [ ! -s "$tmp/out" ] \
   && ok "--plots onto a file: exit 2" || fail "--plots file: $(cat "$tmp/err")"
 
+# --cycle FILE.csv: any speed trace, the same table; JSON key 'cycle'; the series named after it
+# (and never over it); bad traces refused before anything runs
+camry=$top_srcdir/diagrams/vehicles/camry_2018.xml
+awk 'BEGIN { print "time[s],speed[km/h]"; for (t = 0; t <= 200; t++) print t "," (t < 100 ? t * 0.6 : t < 180 ? 60 : 60 - (t - 180) * 3) }' >"$tmp/trace.csv"
+"$ALPHASIM" test "$camry" --data "$data" --cycle "$tmp/trace.csv" --json >"$tmp/tr.json" 2>"$tmp/err" \
+  || fail "--cycle FILE: $(cat "$tmp/err")"
+python3 - "$tmp/tr.json" <<'PY' && ok "--cycle FILE.csv: one run over the trace, its distance, JSON key 'cycle'" || fail "--cycle FILE json: $(head -c 400 "$tmp/tr.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["tests"]["cycle"]
+assert c["title"] == "trace" and len(c["phases"]) == 1, c["title"]
+# 0.6 t km/h for 100 s, 60 km/h for 80 s, down to 0 over 20 s: 0.8333 + 1.3333 + 0.1667 km
+want = (0.5 * 60 * 100 + 60 * 80 + 0.5 * 60 * 20) / 3600 / 1.609344
+assert abs(c["phases"][0]["target_distance_mi"] - want) < 0.002 * want, (c["phases"][0]["target_distance_mi"], want)
+assert abs(c["phases"][0]["distance_mi"] / want - 1) < 0.01
+assert 100 < c["weighted"]["co2_g_per_mi"] < 400
+assert any(x["path"].endswith("trace.csv") for x in d["inputs"])
+PY
+mkdir "$tmp/trs"
+"$ALPHASIM" test "$camry" --data "$data" --cycle "$tmp/trace.csv" --series "$tmp/trs" >/dev/null 2>"$tmp/err" \
+  && [ -s "$tmp/trs/trace.csv" ] && ok "--cycle FILE --series: DIR/<trace name>.csv" || fail "--cycle series: $(ls "$tmp/trs") $(cat "$tmp/err")"
+cp "$tmp/trace.csv" "$tmp/trs/trace.csv"
+"$ALPHASIM" test "$camry" --data "$data" --cycle "$tmp/trs/trace.csv" --series "$tmp/trs" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "an input of this command" "$tmp/err" && cmp -s "$tmp/trace.csv" "$tmp/trs/trace.csv" \
+  && ok "--cycle FILE --series never writes over the trace" || fail "series over the trace: $(cat "$tmp/err")"
+printf 'time[s],speed[mph]\n0,0\n5,x\n' >"$tmp/badtrace.csv"
+"$ALPHASIM" test "$camry" --data "$data" --cycle "$tmp/badtrace.csv" >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] && [ ! -s "$tmp/out" ] && grep -q "badtrace.csv:3: column 2 (speed\[mph\]): not a number 'x'" "$tmp/err" \
+  && ok "--cycle with a bad trace: file, row and column" || fail "bad trace: $(cat "$tmp/err")"
+"$ALPHASIM" test "$camry" --data "$data" --cycle "$tmp/trace.csv,$tmp/badtrace.csv" >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "one speed trace at a time" "$tmp/err" && ok "--cycle with two traces refused" \
+  || fail "two traces: $(cat "$tmp/err")"
+
 # --series: one CSV per run, the diagram's logs, nothing temporary left
 mkdir "$tmp/series"
 "$ALPHASIM" test "$veh" --data "$data" --cycle ftp --series "$tmp/series" >/dev/null 2>"$tmp/err" \
