@@ -40,6 +40,7 @@ typedef struct bd_opts {
   int nlog;
   const char *solver;              /* overrides of <solver> attributes (text) */
   const char *step;
+  const char *rtol, *atol;         /* variable-step tolerances (text), overriding <solver>'s */
   const char *start;
   const char *stop;
   const char *times_from;          /* where step/start/stop come from, for messages (NULL:

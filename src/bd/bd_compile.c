@@ -605,8 +605,8 @@ int bd_solver_settings(bd_model *m, bd_err *e) {
   if (setting(m, o->step, s->step, 0.01, "step", &m->h, e)) return -1;
   if (setting(m, o->start, s->start, 0.0, "start", &m->t0, e)) return -1;
   if (setting(m, o->stop, s->stop, 10.0, "stop", &m->t1, e)) return -1;
-  if (setting(m, NULL, s->rtol, 1e-6, "rtol", &m->rtol, e)) return -1;
-  if (setting(m, NULL, s->atol, 1e-9, "atol", &m->atol, e)) return -1;
+  if (setting(m, o->rtol, s->rtol, 1e-6, "rtol", &m->rtol, e)) return -1;
+  if (setting(m, o->atol, s->atol, 1e-9, "atol", &m->atol, e)) return -1;
   if (setting(m, NULL, s->max_step, 0, "max_step", &m->max_step, e)) return -1;
   const char *f = !(o->step || o->start || o->stop) ? r->file
                   : o->times_from                    ? o->times_from
@@ -617,7 +617,9 @@ int bd_solver_settings(bd_model *m, bd_err *e) {
     return bd_err_set(e, f, l, "bad solver settings: stop (%g) is before start (%g)", m->t1, m->t0);
   if (bd_step_budget(m, m->t0, m->t1, f, l, e)) return -1;
   if (!(m->rtol > 0) || !(m->atol > 0))
-    return bd_err_set(e, r->file, s->line, "bad solver settings: rtol and atol must be > 0");
+    return bd_err_set(e, o->rtol || o->atol ? "command line" : r->file,
+                      o->rtol || o->atol ? 0 : s->line,
+                      "bad solver settings: rtol and atol must be > 0");
   if (m->max_step < 0)
     return bd_err_set(e, r->file, s->line, "bad solver settings: max_step must be >= 0");
   /* decimation */

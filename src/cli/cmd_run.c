@@ -25,6 +25,8 @@ static const char run_help[] =
     "                         file's value\n"
     "      --solver KIND      rk4 (default), euler, rkf45, rkck, rk8pd\n"
     "      --step H           fixed step / output interval in seconds (default 0.01)\n"
+    "      --rtol R, --atol A the variable-step solvers' relative and absolute tolerances\n"
+    "                         (default: the diagram's <solver>, else 1e-6 and 1e-9)\n"
     "      --start T          start time, s (may be negative)\n"
     "      --stop T           stop time, s\n"
     "      --decimation N     log every Nth step\n"
@@ -55,6 +57,7 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
       {"stop", required_argument, NULL, 4},     {"decimation", required_argument, NULL, 5},
       {"max-steps", required_argument, NULL, 6}, {"max-log-size", required_argument, NULL, 7},
       {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+      {"rtol", required_argument, NULL, 8},     {"atol", required_argument, NULL, 9},
       {NULL, 0, NULL, 0}};
   memset(a, 0, sizeof *a);
   a->o.registry = bk_registry;
@@ -87,6 +90,8 @@ static int parse(const char *cmd, int argc, char **argv, run_args *a, int allow_
       case 7:
         if (cli_bytes_arg(cmd, "--max-log-size", optarg, &a->o.max_log_bytes)) return CLI_ERROR;
         break;
+      case 8: a->o.rtol = optarg; break;
+      case 9: a->o.atol = optarg; break;
       case 'q': a->quiet = 1; break;
       case 'h': fputs(allow_run_opts ? run_help : check_help, stdout); return -1;
       default: return cli_usage_error(cmd, "unknown option '%s'", argv[optind - 1]);

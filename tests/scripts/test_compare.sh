@@ -150,6 +150,23 @@ expect 0 "run reference" "$ALPHASIM" run -q "$tmp/decay.xml" -o "$tmp/decay_ref.
 expect 0 "run finer" "$ALPHASIM" run -q "$tmp/decay.xml" -o "$tmp/decay_fine.csv" --step 0.001
 expect 0 "finer step within tolerance" "$ALPHASIM" compare "$tmp/decay_fine.csv" "$tmp/decay_ref.csv" --abstol 1e-5
 has "$tmp/out" "1 signal: 1 passed, 0 failed"
+# --rtol/--atol reach the variable-step solvers: at an output interval of 1 s, loose tolerances
+# leave a larger error than tight ones against the analytic exp(-t) at t = 2 s (7e-5 against
+# 1e-11)
+for tol in "1e-3 1e-3" "1e-10 1e-12"; do
+  set -- $tol
+  expect 0 "rkf45 at $1" "$ALPHASIM" run -q "$tmp/decay.xml" -o "$tmp/decay_$1.csv" --solver rkf45 \
+    --rtol "$1" --atol "$2" --step 1
+done
+checks=$((checks + 1))
+python3 - "$tmp/decay_1e-3.csv" "$tmp/decay_1e-10.csv" <<'PY' || { fails=$((fails + 1)); echo "FAIL: rkf45 tolerances not applied"; }
+import math, sys
+last = [float(open(p).read().split()[-1].split(",")[1]) for p in sys.argv[1:]]
+err = [abs(x - math.exp(-2)) for x in last]
+assert err[1] < 1e-9 and 1e-6 < err[0] < 1e-3, err
+PY
+expect 2 "rtol 0" "$ALPHASIM" run -q "$tmp/decay.xml" -o "$tmp/decay_bad.csv" --solver rkf45 --rtol 0
+has "$tmp/err" "command line: bad solver settings: rtol and atol must be > 0"
 expect 0 "run changed" "$ALPHASIM" run -q "$tmp/decay.xml" -o "$tmp/decay_a.csv" --set a=1.01
 expect 1 "parameter change" "$ALPHASIM" compare "$tmp/decay_a.csv" "$tmp/decay_ref.csv"
 has "$tmp/out" "FAIL  x [m]  worst |dev| 0.00366 at t=1 s: ref=0.3678794 result=0.364219 tol=3.69e-07"
