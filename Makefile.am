@@ -88,6 +88,8 @@ libalphasim_a_SOURCES += src/fleet/fl.h
 libalphasim_a_SOURCES += src/fleet/fl_trans.c
 libalphasim_a_SOURCES += src/fleet/fl_fd.c
 libalphasim_a_SOURCES += src/fleet/fl_roadload.c
+libalphasim_a_SOURCES += src/fleet/fl_neutral.c
+libalphasim_a_SOURCES += src/fleet/fl_neutral.h
 # test-car-list rows as vehicles (src/tstcar, prefix tc_): one line per file
 libalphasim_a_SOURCES += src/tstcar/tc.h
 libalphasim_a_SOURCES += src/tstcar/tc_rows.c

@@ -107,6 +107,10 @@ const char *bd_model_output(const bd_model *m);
  * paths owned by the model (free the array only); NULL when out of memory. */
 const char **bd_model_inputs(const bd_model *m, int *n);
 
+/* The value of root parameter name, SI (one number); -1 with e set when there is none or it is
+ * not one number. */
+int bd_model_root_param(bd_model *m, const char *name, double *si, bd_err *e);
+
 /* Inspection. */
 void bd_model_stats(const bd_model *m, bd_stats *s);
 int bd_model_nblocks(const bd_model *m);

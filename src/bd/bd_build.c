@@ -1634,6 +1634,13 @@ int bd_eval_root_expr(bd_model *m, const char *text, const char *file, int line,
   return 0;
 }
 
+int bd_model_root_param(bd_model *m, const char *name, double *si, bd_err *e) {
+  scope *rs = m->nscopes_ ? ((scope **)m->scopes_)[0] : NULL;
+  if (!rs || !scope_find_local(rs, name))
+    return bd_err_set(e, m->nl->root->file, 0, "the diagram has no root parameter '%s'", name);
+  return bd_eval_root_expr(m, name, m->nl->root->file, 0, si, e);
+}
+
 void bd_build_free(bd_model *m) {
   scope **sc = m->scopes_;
   for (int i = 0; i < m->nscopes_; i++) scope_free(sc[i]);

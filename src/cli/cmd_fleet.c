@@ -5,8 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "blocks.h"
 #include "cli.h"
 #include "fl.h"
+#include "fl_neutral.h"
 #include "pl_gnuplot.h"
 
 #define LB_KG 0.45359237       /* kg per lb */
@@ -22,6 +24,8 @@ static const char fleet_help[] =
     "                                    transmission scale factors and converter K-factor\n"
     "  roadload --etw LB --A LBF --B LBF/MPH --C LBF/MPH2 [--mr %] [--ar %] [--rr %]\n"
     "                                    a roadload package (mass reduction, Eq. 8, Eq. 9)\n"
+    "  neutral VEHICLE.xml [--set K=V]... [--co2]\n"
+    "                                    performance-neutral engine power of a package\n"
     "'alphasim fleet SUBCOMMAND --help' gives the options.\n";
 
 static const char fd_help[] =
@@ -357,6 +361,112 @@ static int fleet_roadload(int argc, char **argv) {
   return CLI_OK;
 }
 
+static const char neutral_help[] =
+    "usage: alphasim fleet neutral VEHICLE.xml [--set K=V]... [--base-set K=V]... [options]\n"
+    "Performance-neutral sizing (paper, \"Performance Neutrality\"): the engine power with which\n"
+    "the vehicle with the package's overrides (--set) has the baseline's performance sum\n"
+    "(0-60 mph + 1/4 mile + 30-50 + 50-70 mph times; the baseline: the file with --base-set),\n"
+    "found by GSL's Brent root finding over the root parameter --power-param between 0.4 and\n"
+    "2.5 times the baseline's power, each try a full-accelerator run (doc/fleet.md).\n\n"
+    "  -s, --set K=V          an override of the package (repeatable: e.g. the roadload\n"
+    "                         package of 'alphasim fleet roadload --set-args')\n"
+    "      --base-set K=V     an override of the baseline (repeatable)\n"
+    "      --power-param NAME the root parameter that sizes the engine, a power (default\n"
+    "                         engine_power, as the Table 4 exemplars have)\n"
+    "      --co2              also the combined CO2 (FTP and HWFET) of the baseline, of the\n"
+    "                         package at the neutral power and at the baseline's\n"
+    "      --data DIR         data directory (cycles/, fuels.csv)\n"
+    "  -h, --help             this text\n\n"
+    "Exit status 0, or 2 on bad input or an impossible sizing (no power up to 2.5 times the\n"
+    "baseline's makes the package as fast).\n";
+
+static int fleet_neutral(int argc, char **argv) {
+  static const struct option lo[] = {
+      {"set", required_argument, NULL, 's'},  {"base-set", required_argument, NULL, 1},
+      {"power-param", required_argument, NULL, 2}, {"co2", no_argument, NULL, 3},
+      {"data", required_argument, NULL, 4},   {"help", no_argument, NULL, 'h'},
+      {NULL, 0, NULL, 0}};
+  const char *cmd = "fleet neutral", *param = "engine_power", *data_opt = NULL;
+  cli_strs pkg = {0}, base = {0};
+  int co2 = 0, c, rc = CLI_ERROR;
+  optind = 1;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":s:h", lo, NULL)) != -1) {
+    switch (c) {
+      case 's':
+      case 1:
+        if (cli_strs_add(c == 's' ? &pkg : &base, optarg)) goto out;
+        break;
+      case 2: param = optarg; break;
+      case 3: co2 = 1; break;
+      case 4: data_opt = optarg; break;
+      case 'h': fputs(neutral_help, stdout); rc = CLI_OK; goto out;
+      case ':': cli_usage_error(cmd, "option '%s' needs a value", argv[optind - 1]); goto out;
+      default: cli_usage_error(cmd, "unknown option '%s'", argv[optind - 1]); goto out;
+    }
+  }
+  if (optind >= argc) {
+    cli_usage_error(cmd, "missing VEHICLE.xml");
+    goto out;
+  }
+  const char *vehicle = argv[optind++];
+  if (optind < argc) {
+    cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
+    goto out;
+  }
+  const char *data = cli_data_dir(data_opt);
+  if (!data || !cli_is_dir(data)) {
+    fprintf(stderr, "alphasim %s: no data directory (give --data DIR)\n", cmd);
+    goto out;
+  }
+  bd_err e = {0};
+  /* the baseline's engine power, from the file with the baseline's overrides */
+  bd_opts bo = {0};
+  bo.registry = bk_registry;
+  bo.set = (const char *const *)base.v;
+  bo.nset = base.n;
+  bd_model *m = bd_model_load(vehicle, &bo, &e);
+  double p0 = 0;
+  const int bad = !m || bd_model_root_param(m, param, &p0, &e);
+  bd_model_free(m);
+  if (bad) {
+    rc = cli_error(&e);
+    goto out;
+  }
+  if (!(p0 > 0)) {
+    fprintf(stderr, "%s: '%s' is %g W, not a positive power\n", vehicle, param, p0);
+    goto out;
+  }
+  char fuels[4096];
+  snprintf(fuels, sizeof fuels, "%s/fuels.csv", data);
+  pr_fuel fu;
+  if (pr_fuel_load(fuels, "tier2_cert", &fu, &e)) {
+    rc = cli_error(&e);
+    goto out;
+  }
+  fl_neutral_opts o = {vehicle, bk_registry, data, &fu, param, p0 / 745.69987158227022,
+                       (const char *const *)base.v, base.n, (const char *const *)pkg.v, pkg.n,
+                       co2};
+  fl_neutral r;
+  if (fl_neutral_size(&o, &r, &e)) {
+    rc = cli_error(&e);
+    goto out;
+  }
+  printf("baseline: %s %.2f hp, performance sum %.3f s\n", param, o.p0_hp, r.target_sum_s);
+  printf("package: performance-neutral %s %.2f hp (%+.2f %%), performance sum %.3f s%s; %d "
+         "performance runs\n", param, r.power_hp, 100 * (r.power_hp / o.p0_hp - 1), r.sum_s,
+         r.at_bound ? " (no slower even at the smallest size searched)" : "", r.perf_runs);
+  if (co2)
+    printf("combined CO2: baseline %.2f g/mi; package at the baseline's power %.2f g/mi "
+           "(%+.2f %%), performance-neutral %.2f g/mi (%+.2f %%)\n", r.base_co2, r.co2_fixed,
+           100 * (r.co2_fixed / r.base_co2 - 1), r.co2, 100 * (r.co2 / r.base_co2 - 1));
+  rc = CLI_OK;
+out:
+  cli_strs_free(&pkg);
+  cli_strs_free(&base);
+  return rc;
+}
+
 int cmd_fleet(int argc, char **argv) {
   if (argc < 2) {
     fputs(fleet_help, stderr);
@@ -369,6 +479,7 @@ int cmd_fleet(int argc, char **argv) {
   if (!strcmp(argv[1], "final-drive")) return fleet_final_drive(argc - 1, argv + 1);
   if (!strcmp(argv[1], "trans")) return fleet_trans(argc - 1, argv + 1);
   if (!strcmp(argv[1], "roadload")) return fleet_roadload(argc - 1, argv + 1);
-  return cli_usage_error("fleet", "unknown subcommand '%s' (final-drive, trans or roadload)",
-                         argv[1]);
+  if (!strcmp(argv[1], "neutral")) return fleet_neutral(argc - 1, argv + 1);
+  return cli_usage_error("fleet", "unknown subcommand '%s' (final-drive, trans, roadload or "
+                         "neutral)", argv[1]);
 }

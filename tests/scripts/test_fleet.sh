@@ -103,5 +103,30 @@ if command -v "${ALPHASIM_GNUPLOT:-gnuplot}" >/dev/null 2>&1; then
   [ -z "$(ls -A "$TMPDIR")" ] && ok || fail "gnuplot's temporary directory left: $(ls -A "$TMPDIR")"
 fi
 
+# performance-neutral sizing: no package gives the baseline's power back; a heavier car needs
+# more power, a mass-reduced one less, each with its sum at most the baseline's; impossible
+# sizing and an unknown power parameter are refused
+veh=$top_srcdir/diagrams/vehicles/exemplar_mpw_lrl.xml
+neutral() { sed -n 's/.*performance-neutral engine_power \([0-9.]*\) hp.*sum \([0-9.]*\) s.*/\1 \2/p' "$tmp/out"; }
+expect 0 "neutral identity" "$ALPHASIM" fleet neutral "$veh"
+set -- $(neutral)
+base=$(sed -n 's/^baseline: engine_power \([0-9.]*\) hp, performance sum \([0-9.]*\) s/\1 \2/p' "$tmp/out")
+awk -v p="$1" -v s="$2" -v b="$base" 'BEGIN { split(b, x, " "); exit !(p - x[1] < 0.2 && p - x[1] > -0.2 && s <= x[2] + 1e-9) }' \
+  && ok || fail "neutral without a package: $1 hp, $2 s against $base"
+expect 0 "neutral heavier" "$ALPHASIM" fleet neutral "$veh" --set 'etw=1.3*etw' --co2
+set -- $(neutral)
+awk -v p="$1" -v s="$2" -v b="$base" 'BEGIN { split(b, x, " "); exit !(p > 1.15 * x[1] && p < 1.4 * x[1] && s <= x[2] + 1e-9) }' \
+  && ok || fail "neutral +30 % mass: $1 hp, $2 s against $base"
+grep -q '^combined CO2: baseline [0-9.]* g/mi; package at the baseline.s power [0-9.]* g/mi (+[0-9.]* %), performance-neutral' "$tmp/out" \
+  && ok || fail "neutral --co2: $(cat "$tmp/out")"
+expect 0 "neutral lighter" "$ALPHASIM" fleet neutral "$veh" --set 'etw=0.9*etw'
+set -- $(neutral)
+awk -v p="$1" -v b="$base" 'BEGIN { split(b, x, " "); exit !(p < 0.97 * x[1] && p > 0.8 * x[1]) }' \
+  && ok || fail "neutral -10 % mass: $1 hp against $base"
+expect 2 "impossible sizing" "$ALPHASIM" fleet neutral "$veh" --set 'etw=6*etw'
+grep -q "impossible sizing: even at 475 hp (2.50 x the baseline's)" "$tmp/err" && ok || fail "impossible: $(cat "$tmp/err")"
+expect 2 "unknown power param" "$ALPHASIM" fleet neutral "$veh" --power-param nosuch
+grep -q "the diagram has no root parameter 'nosuch'" "$tmp/err" && ok || fail "nosuch: $(cat "$tmp/err")"
+
 echo "test_fleet: $checks checks, $fails failed"
 [ "$fails" -eq 0 ]
