@@ -156,7 +156,9 @@ typedef struct drawing {
   const bd_dot_opts *o;
   Agraph_t *g;
   Agraph_t **cluster;   /* per subsystem instance (NULL with --flat) */
-  Agnode_t **node;      /* per block */
+  Agnode_t **node;      /* per block (a collapsed subsystem's box for its blocks) */
+  int *sdepth;          /* per subsystem instance: its depth (1: in the root diagram) */
+  Agnode_t **box;       /* --depth: per subsystem instance drawn as one box, else NULL */
   sbuf sb;              /* scratch text */
   int nloop;            /* blocks in algebraic loops */
   int nopen;            /* unconnected required inputs */
@@ -225,9 +227,16 @@ static int add_default_node(drawing *d, const bd_block *b, Agnode_t *n) {
   return s->oom || set(n, "tooltip", s->s) ? -1 : 0;
 }
 
+static int box_of(const drawing *d, int bi);
+
 static int add_node(drawing *d, int bi) {
   const bd_model *m = d->m;
   const bd_block *b = &m->blocks[bi];
+  const int bx = box_of(d, bi);
+  if (bx >= 0) { /* drawn as its subsystem's box */
+    d->node[bi] = d->box[bx];
+    return 0;
+  }
   int loop = bd_model_in_loop(m, bi);
   int effect = is_effect(b);
   Agraph_t *parent = d->cluster && m->sub_of[bi] >= 0 ? d->cluster[m->sub_of[bi]] : d->g;
@@ -271,13 +280,20 @@ static int add_edges(drawing *d, int bi) {
     const bd_conn *c = &b->conn[i];
     if (c->blk < 0) continue;
     const bd_block *src = &m->blocks[c->blk];
-    Agedge_t *ed = agedge(d->g, d->node[c->blk], d->node[bi], NULL, 1);
+    const int bs = box_of(d, c->blk), bh = box_of(d, bi);
+    if (bs >= 0 && bs == bh) continue; /* inside one box */
+    /* an end in a box: one edge per pair of ends (named, so cgraph finds it again) */
+    char key[64];
+    snprintf(key, sizeof key, "%s%d_%s%d", bs >= 0 ? "b" : "o", bs >= 0 ? bs : c->port,
+             bh >= 0 ? "b" : "i", bh >= 0 ? bh : i);
+    Agedge_t *ed = agedge(d->g, d->node[c->blk], d->node[bi], bs >= 0 || bh >= 0 ? key : NULL, 1);
     if (!ed) return -1;
     char pid[32]; /* the PORT cells of the labels, on their outer side */
     snprintf(pid, sizeof pid, "o%d:e", c->port);
-    if (set(ed, "tailport", pid)) return -1;
+    if (bs < 0 && set(ed, "tailport", pid)) return -1;
     snprintf(pid, sizeof pid, "i%d:w", i);
-    if (set(ed, "headport", pid)) return -1;
+    if (bh < 0 && set(ed, "headport", pid)) return -1;
+    if (bs >= 0 || bh >= 0) continue; /* the box's edge: no per-signal tooltip or width */
     sbuf *s = &d->sb;
     sb_reset(s);
     sb_printf(s, "%s.%s -> %s.%s", src->path, src->out[c->port].name, b->path, b->in[i].name);
@@ -296,11 +312,49 @@ static int add_edges(drawing *d, int bi) {
   return 0;
 }
 
+/* The subsystem instance drawn as one box that holds block bi (--depth), or -1. */
+static int box_of(const drawing *d, int bi) {
+  if (!d->box) return -1;
+  int s = d->m->sub_of[bi];
+  while (s >= 0 && d->sdepth[s] > d->o->depth + 1) s = d->m->subs[s].parent;
+  return s >= 0 && d->sdepth[s] == d->o->depth + 1 ? s : -1;
+}
+
+/* Subsystem instance j as one box (--depth): its name, definition file and block count. */
+static int add_box(drawing *d, int j, Agraph_t *parent) {
+  const bd_model *m = d->m;
+  const bd_subinst *si = &m->subs[j];
+  sbuf *s = &d->sb;
+  sb_reset(s);
+  sb_printf(s, "box_%s", si->path);
+  if (s->oom) return -1;
+  Agnode_t *n = agnode(parent, s->s, 1);
+  if (!n) return -1;
+  d->box[j] = n;
+  int nb = 0;
+  for (int bi = 0; bi < m->nblocks; bi++) nb += box_of(d, bi) == j;
+  const char *name = strrchr(si->path, '/') ? strrchr(si->path, '/') + 1 : si->path;
+  sb_reset(s);
+  sb_printf(s, "<TABLE BORDER=\"2\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"4\" "
+               "STYLE=\"ROUNDED\" COLOR=\"#90a4ae\" BGCOLOR=\"%s\"><TR><TD><B>",
+            cluster_fill[d->sdepth[j] % BD_COUNT(cluster_fill)]);
+  sb_html(s, d->o->flat ? si->path : name);
+  sb_printf(s, "</B><BR/><FONT POINT-SIZE=\"8\" COLOR=\"%s\">", TEXT_DIM);
+  sb_html(s, si->file);
+  sb_printf(s, ", %d block%s</FONT></TD></TR></TABLE>", nb, nb == 1 ? "" : "s");
+  if (s->oom || set_html(d, n, "label", s->s)) return -1;
+  return set(n, "tooltip", si->path);
+}
+
 static int add_clusters(drawing *d) {
   const bd_model *m = d->m;
   for (int j = 0; j < m->nsubs; j++) {
     const bd_subinst *si = &m->subs[j];
     Agraph_t *parent = si->parent >= 0 ? d->cluster[si->parent] : d->g;
+    if (d->box && d->sdepth[j] > d->o->depth) { /* one box, or inside one */
+      if (d->sdepth[j] == d->o->depth + 1 && add_box(d, j, parent)) return -1;
+      continue;
+    }
     sbuf *s = &d->sb;
     sb_reset(s);
     sb_printf(s, "cluster_%s", si->path);
@@ -384,7 +438,13 @@ static Agraph_t *draw(const bd_model *m, const bd_dot_opts *o, bd_err *e) {
   d.g = agopen((char *)bd_model_name(m), Agdirected, NULL);
   d.node = calloc((size_t)m->nblocks + 1, sizeof *d.node);
   if (!o->flat) d.cluster = calloc((size_t)m->nsubs + 1, sizeof *d.cluster);
-  if (!d.g || !d.node || (!o->flat && !d.cluster)) goto done;
+  d.sdepth = calloc((size_t)m->nsubs + 1, sizeof *d.sdepth);
+  if (o->depth > 0 && !o->flat) d.box = calloc((size_t)m->nsubs + 1, sizeof *d.box);
+  if (!d.g || !d.node || (!o->flat && !d.cluster) || !d.sdepth ||
+      (o->depth > 0 && !o->flat && !d.box))
+    goto done;
+  for (int j = 0; j < m->nsubs; j++) /* parents come before their children */
+    d.sdepth[j] = m->subs[j].parent >= 0 ? d.sdepth[m->subs[j].parent] + 1 : 1;
   if (graph_attrs(&d)) goto done;
   if (!o->flat && add_clusters(&d)) goto done;
   for (int bi = 0; bi < m->nblocks; bi++)
@@ -401,6 +461,8 @@ done:
   }
   free(d.node);
   free(d.cluster);
+  free(d.sdepth);
+  free(d.box);
   free(d.sb.s);
   return d.g;
 }

@@ -16,6 +16,9 @@ typedef enum bd_dot_format {
 /* How to draw. Zero-initialise and fill what you need. */
 typedef struct bd_dot_opts {
   int flat;              /* no subsystem clusters; node labels carry the full block path */
+  int depth;             /* > 0: subsystems nested deeper than this are one box each, drawn
+                            inside their parent's cluster (1: the root's instances' children);
+                            0: no limit */
   bd_dot_format format;  /* BD_DOT_AUTO: by the extension of the output path */
 } bd_dot_opts;
 

@@ -26,6 +26,9 @@ static const char dot_help[] =
     "parameter, a wire to an unknown block) writes nothing: error and exit status 2.\n\n"
     "  -o, --output FILE      the picture (required)\n"
     "      --flat             no clusters; block labels carry the full path\n"
+    "      --depth N          subsystems nested deeper than N drawn as one box each (with\n"
+    "                         its file and block count; wires into it end at the box): 1\n"
+    "                         shows a vehicle's subsystems as boxes, 2 opens them one level\n"
     "  -s, --set NAME=VALUE   override a top-level <param> (as for 'alphasim run')\n"
     "  -h, --help             this text\n\n"
     "Exit status: 0 drawn, 2 an error (usage, load, a picture that cannot be written, or a\n"
@@ -34,6 +37,7 @@ static const char dot_help[] =
 int cmd_dot(int argc, char **argv) {
   static const struct option lo[] = {{"output", required_argument, NULL, 'o'},
                                      {"flat", no_argument, NULL, 'f'},
+                                     {"depth", required_argument, NULL, 'd'},
                                      {"set", required_argument, NULL, 's'},
                                      {"help", no_argument, NULL, 'h'},
                                      {NULL, 0, NULL, 0}};
@@ -45,10 +49,20 @@ int cmd_dot(int argc, char **argv) {
   optind = 1;
   opterr = 0;
   int c;
-  while ((c = getopt_long(argc, argv, "o:s:h", lo, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, "o:s:d:h", lo, NULL)) != -1) {
     switch (c) {
       case 'o': out = optarg; break;
       case 'f': dopt.flat = 1; break;
+      case 'd': {
+        char *end;
+        const long v = strtol(optarg, &end, 10);
+        if (end == optarg || *end || v < 1 || v > 64) {
+          rc = cli_usage_error("dot", "--depth '%s' is not a whole number from 1 to 64", optarg);
+          goto done;
+        }
+        dopt.depth = (int)v;
+        break;
+      }
       case 's':
         if (cli_strs_add(&set, optarg)) {
           fprintf(stderr, "alphasim: out of memory\n");

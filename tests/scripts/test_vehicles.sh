@@ -63,5 +63,20 @@ for c in lpw_lrl mpw_lrl lpw_hrl hpw mpw_hrl truck; do
   fi
   prev=$co2
 done
+# dot --depth: the Camry with its vehicle's subsystems as boxes (one per instance, nothing of
+# theirs drawn inside), and one level deeper; a bad depth is refused
+camry=$top_srcdir/diagrams/vehicles/camry_2018.xml
+"$ALPHASIM" dot "$camry" --depth 1 -o "$tmp/d1.dot" 2>"$tmp/err" || fail "dot --depth 1: $(cat "$tmp/err")"
+boxes=$(grep -o '"box_[^"]*"' "$tmp/d1.dot" | LC_ALL=C sort -u | tr '\n' ' ')
+[ "$boxes" = '"box_vehicle/chassis" "box_vehicle/driveline" "box_vehicle/driver" "box_vehicle/engine" "box_vehicle/transmission" ' ] \
+  && ! grep -q '"vehicle/engine/engine"' "$tmp/d1.dot" && grep -q '"vehicle/audit"' "$tmp/d1.dot" \
+  && ok "dot --depth 1: the vehicle's five subsystems as boxes, its own blocks drawn" || fail "dot --depth 1: $boxes"
+"$ALPHASIM" dot "$camry" --depth 2 -o "$tmp/d2.dot" 2>"$tmp/err" || fail "dot --depth 2: $(cat "$tmp/err")"
+grep -q '"box_vehicle/engine/electrical"' "$tmp/d2.dot" && grep -q '"vehicle/engine/engine"' "$tmp/d2.dot" \
+  && ok "dot --depth 2: the engine opened, its electrical system a box" || fail "dot --depth 2"
+"$ALPHASIM" dot "$camry" --depth 0 -o "$tmp/d0.dot" 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "depth '0' is not a whole number from 1 to 64" "$tmp/err" && [ ! -e "$tmp/d0.dot" ] \
+  && ok "dot --depth 0 refused" || fail "dot --depth 0: $(cat "$tmp/err")"
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]
