@@ -110,6 +110,11 @@ const char **bd_model_inputs(const bd_model *m, int *n);
 /* The value of root parameter name, SI (one number); -1 with e set when there is none or it is
  * not one number. */
 int bd_model_root_param(bd_model *m, const char *name, double *si, bd_err *e);
+/* The root parameters, in file order: the count, and parameter i's name and the text its value
+ * resolves to (following refs: "3625", "future", a file name), its unit text or NULL. */
+int bd_model_root_nparams(const bd_model *m);
+int bd_model_root_param_at(bd_model *m, int i, const char **name, const char **text,
+                           const char **unit);
 
 /* Inspection. */
 void bd_model_stats(const bd_model *m, bd_stats *s);

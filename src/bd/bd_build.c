@@ -1641,6 +1641,25 @@ int bd_model_root_param(bd_model *m, const char *name, double *si, bd_err *e) {
   return bd_eval_root_expr(m, name, m->nl->root->file, 0, si, e);
 }
 
+int bd_model_root_nparams(const bd_model *m) {
+  const scope *rs = m->nscopes_ ? ((scope **)m->scopes_)[0] : NULL;
+  return rs ? rs->nent : 0;
+}
+
+int bd_model_root_param_at(bd_model *m, int i, const char **name, const char **text,
+                           const char **unit) {
+  scope *rs = m->nscopes_ ? ((scope **)m->scopes_)[0] : NULL;
+  if (!rs || i < 0 || i >= rs->nent) return -1;
+  sentry *en = &rs->ent[i];
+  const char *file;
+  int line;
+  bd_err e = {0};
+  *name = en->name;
+  if (entry_text(en, text, &file, &line, &e)) return -1;
+  *unit = entry_unit(en);
+  return 0;
+}
+
 void bd_build_free(bd_model *m) {
   scope **sc = m->scopes_;
   for (int i = 0; i < m->nscopes_; i++) scope_free(sc[i]);

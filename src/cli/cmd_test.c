@@ -2,6 +2,7 @@
  * fuel economy, the energy audit and performance times. */
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -219,6 +220,7 @@ int cmd_test(int argc, char **argv) {
   long long max_log_bytes = 0;
   cli_strs set = {0}, logs = {0};
   cli_inputs prov_in = {0};
+  bd_model *prov_model = NULL; /* the vehicle, for its resolved root parameters */
   const char *made_dir = NULL; /* --plots DIR made by this command */
   char *cycle_file = NULL;      /* --cycle FILE.csv: a speed trace of the user's */
   pr_test_def cycle_def;        /* ... its test */
@@ -365,6 +367,29 @@ int cmd_test(int argc, char **argv) {
     for (int i = 0; i < prov_in.n; i++) dup |= !strcmp(prov_in.v[i], cyc);
     if (!dup) cli_inputs_add(&prov_in, cyc);
   }
+  /* the vehicle's root parameters as resolved with the overrides (the model kept until the
+   * report is written: the texts are its) */
+  {
+    bd_opts mo = {0};
+    mo.registry = bk_registry;
+    mo.set = (const char *const *)set.v;
+    mo.nset = set.n;
+    mo.keep_on_error = 1;
+    bd_err me = {0};
+    prov_model = bd_model_load(vehicle, &mo, &me);
+    const int np = prov_model ? bd_model_root_nparams(prov_model) : 0;
+    for (int i = 0; i < np && res->prov.nparams < PR_MAX_PARAMS; i++) {
+      const char *nm, *tx, *un;
+      if (bd_model_root_param_at(prov_model, i, &nm, &tx, &un)) continue;
+      double si;
+      bd_err pe = {0};
+      const int k = res->prov.nparams++;
+      res->prov.param[k].name = nm;
+      res->prov.param[k].text = tx ? tx : "";
+      res->prov.param[k].unit = un;
+      res->prov.param[k].si = bd_model_root_param(prov_model, nm, &si, &pe) ? NAN : si;
+    }
+  }
   for (int i = 0; i < prov_in.n && res->prov.ninputs < PR_MAX_INPUTS; i++) {
     int dup = 0; /* a file read twice is listed once */
     for (int j = 0; j < res->prov.ninputs; j++) dup |= !strcmp(res->prov.input[j], prov_in.v[i]);
@@ -441,6 +466,7 @@ out:
   cli_strs_free(&set);
   cli_strs_free(&logs);
   cli_inputs_free(&prov_in);
+  bd_model_free(prov_model);
   free(cycle_file);
   if (made_dir && rc != CLI_OK) rmdir(made_dir); /* only when empty */
   return rc;

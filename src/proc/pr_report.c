@@ -356,6 +356,22 @@ static void json_provenance(FILE *f, const pr_provenance *p, int *first) {
     fputc('}', f);
   }
   fputs(p->ninputs ? "\n  ]" : "]", f);
+  jkey(f, 2, first, "parameters");
+  fputc('{', f);
+  for (int i = 0; i < p->nparams; i++) {
+    fprintf(f, "%s\n    ", i ? "," : "");
+    jstr(f, p->param[i].name);
+    fputs(": {\"value\": ", f);
+    jstr(f, p->param[i].text);
+    fputs(", \"unit\": ", f);
+    if (p->param[i].unit) jstr(f, p->param[i].unit);
+    else fputs("null", f);
+    fputs(", \"si\": ", f);
+    if (isfinite(p->param[i].si)) fprintf(f, "%.10g", p->param[i].si);
+    else fputs("null", f);
+    fputc('}', f);
+  }
+  fputs(p->nparams ? "\n  }" : "}", f);
 }
 
 void pr_report_json(FILE *f, const pr_results *res) {

@@ -137,12 +137,18 @@ typedef struct pr_test_result {
 
 /* Where results came from (the JSON's provenance), filled by the caller. */
 #define PR_MAX_INPUTS 64
+#define PR_MAX_PARAMS 256
 typedef struct pr_provenance {
   const char *version;              /* alphasim's (PACKAGE_VERSION) */
   const char *const *set;           /* the --set overrides as given */
   int nset;
   int ninputs;
   const char *input[PR_MAX_INPUTS]; /* the files read: diagrams, data files, fuels, cycles */
+  int nparams;                      /* the vehicle's root parameters, resolved (overrides in) */
+  struct {
+    const char *name, *text, *unit; /* the value's text and its unit text (NULL: none) */
+    double si;                      /* its value in SI when it is one number, else NAN */
+  } param[PR_MAX_PARAMS];
 } pr_provenance;
 
 typedef struct pr_results {

@@ -94,7 +94,8 @@ fi
   --json 2>"$tmp/err" | sed 's/tstcar_generic/camry_2018/g' >"$tmp/g.json"
 "$ALPHASIM" test "$top_srcdir/diagrams/vehicles/camry_2018.xml" --data "$data" -c combined \
   --json >"$tmp/c.json" 2>>"$tmp/err"
-# every number equal (the provenance's file names and fingerprints differ, and are not numbers)
+# every number equal: the results, and the root parameters the Camry has (the generic vehicle
+# has more; the provenance's file names and fingerprints differ, and are not numbers)
 [ -s "$tmp/c.json" ] && "$ALPHASIM" compare "$tmp/g.json" "$tmp/c.json" -a 0 -r 0 -q >"$tmp/cmp" 2>&1 \
   && ok "tstcar_generic.xml with its defaults = camry_2018.xml (every number of the JSON)" \
   || fail "tstcar_generic.xml differs from camry_2018.xml: $(head -4 "$tmp/cmp")"
