@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "pl_gnuplot.h"
+#include "pr_json.h"
 #include "pr_diag_int.h"
 
 static const char *const mode_names[PR_DIAG_NMODE] = {"idle", "cruise", "acceleration",
@@ -108,38 +109,18 @@ void pr_diag_print(FILE *f, const pr_diag_opts *o, const pr_diag_result *r) {
 
 /* ---- JSON ------------------------------------------------------------------------------------ */
 
-static void jstr(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    const unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(f, "\\%c", c);
-    else if (c < 0x20)
-      fprintf(f, "\\u%04x", c);
-    else
-      fputc(c, f);
-  }
-  fputc('"', f);
-}
-
-static void jnum(FILE *f, double v) {
-  if (isfinite(v))
-    fprintf(f, "%.10g", v);
-  else
-    fputs("null", f);
-}
 
 static void jerr(FILE *f, const pr_diag_err *e) {
   fprintf(f, "\"measured_g\": ");
-  jnum(f, e->meas_g);
+  pr_json_num(f, e->meas_g);
   fprintf(f, ", \"simulated_g\": ");
-  jnum(f, e->sim_g);
+  pr_json_num(f, e->sim_g);
   fprintf(f, ", \"distance_mi\": ");
-  jnum(f, e->dist_mi);
+  pr_json_num(f, e->dist_mi);
   fprintf(f, ", \"fuel_error_pct\": ");
-  jnum(f, e->error_pct);
+  pr_json_num(f, e->error_pct);
   fprintf(f, ", \"fuel_rmse_gps\": ");
-  jnum(f, e->rmse_gps);
+  pr_json_num(f, e->rmse_gps);
   fprintf(f, ", \"samples\": %ld", e->n);
 }
 
@@ -148,15 +129,15 @@ static void jcells(FILE *f, const char *key, const char *const *names, int n,
   fprintf(f, ", \"%s\": [", key);
   for (int i = 0; i < n; i++) {
     fprintf(f, "%s{\"name\": ", i ? ", " : "");
-    jstr(f, names[i]);
+    pr_json_str(f, names[i]);
     fprintf(f, ", \"time_s\": ");
-    jnum(f, c[i].time_s);
+    pr_json_num(f, c[i].time_s);
     fprintf(f, ", \"measured_g\": ");
-    jnum(f, c[i].meas_g);
+    pr_json_num(f, c[i].meas_g);
     fprintf(f, ", \"simulated_g\": ");
-    jnum(f, c[i].sim_g);
+    pr_json_num(f, c[i].sim_g);
     fprintf(f, ", \"ss\": ");
-    jnum(f, c[i].ss);
+    pr_json_num(f, c[i].ss);
     fprintf(f, "}");
   }
   fprintf(f, "]");
@@ -164,17 +145,17 @@ static void jcells(FILE *f, const char *key, const char *const *names, int n,
 
 static void jstate(FILE *f, const pr_diag_state *s) {
   fprintf(f, "{\"fuel_error_pct\": ");
-  jnum(f, s->total.error_pct);
+  pr_json_num(f, s->total.error_pct);
   fprintf(f, ", \"fuel_rmse_gps\": ");
-  jnum(f, s->total.rmse_gps);
+  pr_json_num(f, s->total.rmse_gps);
   fprintf(f, ", \"total\": {");
   jerr(f, &s->total);
   fprintf(f, "}, \"phases\": [");
   for (int i = 0; i < s->nphase; i++) {
     fprintf(f, "%s{\"test\": ", i ? ", " : "");
-    jstr(f, s->phase[i].file);
+    pr_json_str(f, s->phase[i].file);
     fprintf(f, ", \"phase\": ");
-    jstr(f, s->phase[i].name);
+    pr_json_str(f, s->phase[i].name);
     fprintf(f, ", ");
     jerr(f, &s->phase[i].err);
     fprintf(f, "}");
@@ -183,21 +164,21 @@ static void jstate(FILE *f, const pr_diag_state *s) {
   jcells(f, "modes", mode_names, PR_DIAG_NMODE, s->mode);
   jcells(f, "speed_bands", band_names, PR_DIAG_NBAND, s->band);
   fprintf(f, ", \"fuel_cut_s\": {\"measured\": ");
-  jnum(f, s->cut_meas_s);
+  pr_json_num(f, s->cut_meas_s);
   fprintf(f, ", \"simulated\": ");
-  jnum(f, s->cut_sim_s);
+  pr_json_num(f, s->cut_sim_s);
   fprintf(f, "}, \"engine_speed_rmse_rpm\": ");
-  jnum(f, s->w_rmse_rpm);
+  pr_json_num(f, s->w_rmse_rpm);
   fprintf(f, ", \"gear_agreement_pct\": ");
-  jnum(f, s->gear_pct);
+  pr_json_num(f, s->gear_pct);
   fprintf(f, ", \"ftp_composite\": ");
   if (s->has_ftp) {
     fprintf(f, "{\"measured_g_per_mi\": ");
-    jnum(f, s->ftp_meas_gpm);
+    pr_json_num(f, s->ftp_meas_gpm);
     fprintf(f, ", \"simulated_g_per_mi\": ");
-    jnum(f, s->ftp_sim_gpm);
+    pr_json_num(f, s->ftp_sim_gpm);
     fprintf(f, ", \"fuel_error_pct\": ");
-    jnum(f, s->ftp_error_pct);
+    pr_json_num(f, s->ftp_error_pct);
     fprintf(f, "}");
   } else {
     fprintf(f, "null");
@@ -207,16 +188,16 @@ static void jstate(FILE *f, const pr_diag_state *s) {
 
 static void jeffect(FILE *f, const pr_diag_effect *x, int added) {
   fprintf(f, "{\"effect\": ");
-  jstr(f, x->fx->name);
+  pr_json_str(f, x->fx->name);
   if (added) {
     fprintf(f, ", \"params\": {");
     int first = 1;
     for (int p = 0; p < x->fx->nparam; p++) {
       if (!(x->cal & (1u << p))) continue;
       fprintf(f, "%s", first ? "" : ", ");
-      jstr(f, x->fx->param[p].name);
+      pr_json_str(f, x->fx->param[p].name);
       fprintf(f, ": ");
-      jnum(f, fabs(x->v[p]) < 1e-9 * x->fx->param[p].step ? 0 : x->v[p] / x->fx->param[p].scale);
+      pr_json_num(f, fabs(x->v[p]) < 1e-9 * x->fx->param[p].step ? 0 : x->v[p] / x->fx->param[p].scale);
       first = 0;
     }
     fprintf(f, "}, \"units\": {");
@@ -224,9 +205,9 @@ static void jeffect(FILE *f, const pr_diag_effect *x, int added) {
     for (int p = 0; p < x->fx->nparam; p++) {
       if (!(x->cal & (1u << p))) continue;
       fprintf(f, "%s", first ? "" : ", ");
-      jstr(f, x->fx->param[p].name);
+      pr_json_str(f, x->fx->param[p].name);
       fprintf(f, ": ");
-      jstr(f, x->fx->param[p].unit);
+      pr_json_str(f, x->fx->param[p].unit);
       first = 0;
     }
     fprintf(f, "}, \"at_bound\": [");
@@ -234,41 +215,41 @@ static void jeffect(FILE *f, const pr_diag_effect *x, int added) {
     for (int p = 0; p < x->fx->nparam; p++)
       if (x->at_bound & (1u << p)) {
         fprintf(f, "%s", first ? "" : ", ");
-        jstr(f, x->fx->param[p].name);
+        pr_json_str(f, x->fx->param[p].name);
         first = 0;
       }
     fprintf(f, "], \"explained_pct\": ");
-    jnum(f, x->explained_pct);
+    pr_json_num(f, x->explained_pct);
     fprintf(f, ", \"fuel_change_pct\": ");
-    jnum(f, x->d_fuel_pct);
+    pr_json_num(f, x->d_fuel_pct);
     fprintf(f, ", \"bic_change\": ");
-    jnum(f, x->dbic);
+    pr_json_num(f, x->dbic);
     fprintf(f, ", \"probe\": ");
-    jstr(f, x->variant);
+    pr_json_str(f, x->variant);
   } else {
     fprintf(f, ", \"reason\": ");
-    jstr(f, x->why);
+    pr_json_str(f, x->why);
   }
   fprintf(f, "}");
 }
 
 void pr_diag_json(FILE *f, const pr_diag_opts *o, const pr_diag_result *r, const char *diagram) {
   fprintf(f, "{\"vehicle\": ");
-  jstr(f, o->vehicle);
+  pr_json_str(f, o->vehicle);
   fprintf(f, ", \"tests\": [");
   for (int i = 0; i < r->nfiles; i++) {
     fprintf(f, "%s{\"file\": ", i ? ", " : "");
-    jstr(f, r->file[i]);
+    pr_json_str(f, r->file[i]);
     fprintf(f, ", \"meter_lag_s\": ");
-    jnum(f, r->lag_s[i]);
+    pr_json_num(f, r->lag_s[i]);
     fprintf(f, ", \"meter_window_s\": ");
-    jnum(f, r->window_s[i]);
+    pr_json_num(f, r->window_s[i]);
     fprintf(f, "}");
   }
   fprintf(f, "], \"noise_gps\": ");
-  jnum(f, r->noise_gps);
+  pr_json_num(f, r->noise_gps);
   fprintf(f, ", \"spikes\": ");
-  jstr(f, r->spikes);
+  pr_json_str(f, r->spikes);
   fprintf(f, ",\n \"before\": ");
   jstate(f, &r->before);
   fprintf(f, ",\n \"after\": ");
@@ -284,7 +265,7 @@ void pr_diag_json(FILE *f, const pr_diag_opts *o, const pr_diag_result *r, const
     jeffect(f, &r->rejected[i], 0);
   }
   fprintf(f, "],\n \"unexplained_pct\": ");
-  jnum(f, r->unexplained_pct);
+  pr_json_num(f, r->unexplained_pct);
   fprintf(f, ",\n \"validation\": ");
   if (r->nval) {
     fprintf(f, "{\"before\": ");
@@ -297,7 +278,7 @@ void pr_diag_json(FILE *f, const pr_diag_opts *o, const pr_diag_result *r, const
   }
   fprintf(f, ",\n \"diagram\": ");
   if (diagram)
-    jstr(f, diagram);
+    pr_json_str(f, diagram);
   else
     fprintf(f, "null");
   fprintf(f, ", \"simulations\": %ld}\n", r->sims);

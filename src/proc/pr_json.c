@@ -212,6 +212,27 @@ void pr_json_free(pr_json *j) {
   free(j);
 }
 
+void pr_json_str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; s && *s; s++) {
+    const unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(f, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(f, "\\u%04x", c);
+    else
+      fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+void pr_json_num(FILE *f, double v) {
+  if (isfinite(v))
+    fprintf(f, "%.10g", v);
+  else
+    fputs("null", f);
+}
+
 static const pr_json_leaf *find(const pr_json *j, const char *path, int hint) {
   if (hint >= 0 && hint < j->n && !strcmp(j->leaf[hint].path, path)) return &j->leaf[hint];
   for (int i = 0; i < j->n; i++)

@@ -8,6 +8,11 @@
 #include "bd_compare.h"
 #include "bd_err.h"
 
+/* Writing JSON: s as a string (quotes, backslashes and control characters escaped; NULL as
+ * ""), v as a number with 10 significant digits (null when not finite). */
+void pr_json_str(FILE *f, const char *s);
+void pr_json_num(FILE *f, double v);
+
 /* Nesting a document may have at most (the reader recurses once per level). */
 #define PR_JSON_MAX_DEPTH 64
 

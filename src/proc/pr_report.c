@@ -1,6 +1,7 @@
 /* pr_report.c: test results as tables (one column per phase, one row per quantity with its
  * unit) and as JSON. Printing only: the numbers come from pr_test.c and pr_audit.c. */
 #include "pr_report.h"
+#include "pr_json.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -185,39 +186,20 @@ void pr_report_print(FILE *f, const pr_results *res, int audits) {
 
 /* ---- JSON ----------------------------------------------------------------------------------- */
 
-static void jstr(FILE *f, const char *s) {
-  fputc('"', f);
-  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-    if (*p == '"' || *p == '\\')
-      fprintf(f, "\\%c", *p);
-    else if (*p < 0x20)
-      fprintf(f, "\\u%04x", *p);
-    else
-      fputc(*p, f);
-  }
-  fputc('"', f);
-}
-
-static void jnum(FILE *f, double v) {
-  if (isfinite(v))
-    fprintf(f, "%.10g", v);
-  else
-    fputs("null", f);
-}
 
 /* "key": number, with indentation and a leading comma when needed */
 static void jkv(FILE *f, int ind, int *first, const char *key, double v) {
   fprintf(f, "%s\n%*s", *first ? "" : ",", ind, "");
   *first = 0;
-  jstr(f, key);
+  pr_json_str(f, key);
   fputs(": ", f);
-  jnum(f, v);
+  pr_json_num(f, v);
 }
 
 static void jkey(FILE *f, int ind, int *first, const char *key) {
   fprintf(f, "%s\n%*s", *first ? "" : ",", ind, "");
   *first = 0;
-  jstr(f, key);
+  pr_json_str(f, key);
   fputs(": ", f);
 }
 
@@ -225,14 +207,14 @@ static void jphase(FILE *f, int ind, const pr_phase *p) {
   int first = 1;
   fputc('{', f);
   jkey(f, ind + 2, &first, "name");
-  jstr(f, p->name);
+  pr_json_str(f, p->name);
   jkey(f, ind + 2, &first, "segments_s");
   fputc('[', f);
   for (int s = 0; s < p->nseg; s++) {
     fprintf(f, "%s[", s ? ", " : "");
-    jnum(f, p->seg[s].t0_s);
+    pr_json_num(f, p->seg[s].t0_s);
     fputs(", ", f);
-    jnum(f, p->seg[s].t1_s);
+    pr_json_num(f, p->seg[s].t1_s);
     fputc(']', f);
   }
   fputc(']', f);
@@ -309,7 +291,7 @@ static void jaudit(FILE *f, int ind, const pr_audit *a) {
   for (int i = 0; i < PR_AU_N; i++)
     if (!(a->connected & (1u << i)) && i != PR_AU_EFFECTS) { /* effects: optional by nature */
       fputs(n++ ? ", " : "", f);
-      jstr(f, pr_audit_input_names[i]);
+      pr_json_str(f, pr_audit_input_names[i]);
     }
   fputc(']', f);
   fprintf(f, "\n%*s}", ind, "");
@@ -333,12 +315,12 @@ static void file_fnv1a64(const char *path, char *out) {
 
 static void json_provenance(FILE *f, const pr_provenance *p, int *first) {
   jkey(f, 2, first, "alphasim_version");
-  jstr(f, p->version ? p->version : "");
+  pr_json_str(f, p->version ? p->version : "");
   jkey(f, 2, first, "overrides");
   fputc('[', f);
   for (int i = 0; i < p->nset; i++) {
     fputs(i ? ", " : "", f);
-    jstr(f, p->set[i]);
+    pr_json_str(f, p->set[i]);
   }
   fputc(']', f);
   jkey(f, 2, first, "inputs");
@@ -347,10 +329,10 @@ static void json_provenance(FILE *f, const pr_provenance *p, int *first) {
     char h[17];
     file_fnv1a64(p->input[i], h);
     fprintf(f, "%s\n    {\"path\": ", i ? "," : "");
-    jstr(f, p->input[i]);
+    pr_json_str(f, p->input[i]);
     fputs(", \"fnv1a64\": ", f);
     if (h[0])
-      jstr(f, h);
+      pr_json_str(f, h);
     else
       fputs("null", f);
     fputc('}', f);
@@ -360,11 +342,11 @@ static void json_provenance(FILE *f, const pr_provenance *p, int *first) {
   fputc('{', f);
   for (int i = 0; i < p->nparams; i++) {
     fprintf(f, "%s\n    ", i ? "," : "");
-    jstr(f, p->param[i].name);
+    pr_json_str(f, p->param[i].name);
     fputs(": {\"value\": ", f);
-    jstr(f, p->param[i].text);
+    pr_json_str(f, p->param[i].text);
     fputs(", \"unit\": ", f);
-    if (p->param[i].unit) jstr(f, p->param[i].unit);
+    if (p->param[i].unit) pr_json_str(f, p->param[i].unit);
     else fputs("null", f);
     fputs(", \"si\": ", f);
     if (isfinite(p->param[i].si)) fprintf(f, "%.10g", p->param[i].si);
@@ -379,16 +361,16 @@ void pr_report_json(FILE *f, const pr_results *res) {
   const pr_fuel *fu = &res->fuel;
   fputc('{', f);
   jkey(f, 2, &first, "format");
-  jstr(f, PR_JSON_FORMAT);
+  pr_json_str(f, PR_JSON_FORMAT);
   jkey(f, 2, &first, "vehicle");
-  jstr(f, res->vehicle);
+  pr_json_str(f, res->vehicle);
   json_provenance(f, &res->prov, &first);
   jkey(f, 2, &first, "fuel");
   {
     int ff = 1;
     fputc('{', f);
     jkey(f, 4, &ff, "name");
-    jstr(f, fu->name);
+    pr_json_str(f, fu->name);
     jkv(f, 4, &ff, "specific_gravity", fu->specific_gravity);
     jkv(f, 4, &ff, "carbon_weight_fraction", fu->carbon_weight_fraction);
     jkv(f, 4, &ff, "net_heating_value_MJ_per_kg", fu->nhv_J_per_kg / 1e6);
@@ -403,7 +385,7 @@ void pr_report_json(FILE *f, const pr_results *res) {
     int ff = 1;
     fputc('{', f);
     jkey(f, 4, &ff, "vintage");
-    jstr(f, pr_vintage_name(res->vintage));
+    pr_json_str(f, pr_vintage_name(res->vintage));
     jkv(f, 4, &ff, "bag1_pct", 100 * res->cold_bag1);
     jkv(f, 4, &ff, "bag2_pct", 100 * res->cold_bag2);
     jkey(f, 4, &ff, "simulated");
@@ -420,7 +402,7 @@ void pr_report_json(FILE *f, const pr_results *res) {
     int fr = 1;
     fputc('{', f);
     jkey(f, 6, &fr, "title");
-    jstr(f, r->def ? r->def->title : pr_tests[id].title);
+    pr_json_str(f, r->def ? r->def->title : pr_tests[id].title);
     if (id == PR_PERF) {
       const pr_perf *p = &r->perf;
       jkv(f, 6, &fr, "t_0_30_mph_s", p->t_0_30_s);

@@ -10,42 +10,24 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "tc.h"
+#include "pr_json.h"
 
-static void jstr(FILE *f, const char *s) {
-  fputc('"', f);
-  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-    if (*p == '"' || *p == '\\')
-      fprintf(f, "\\%c", *p);
-    else if (*p < 0x20)
-      fprintf(f, "\\u%04x", *p);
-    else
-      fputc(*p, f);
-  }
-  fputc('"', f);
-}
-
-static void jnum(FILE *f, double v) {
-  if (isfinite(v))
-    fprintf(f, "%.10g", v);
-  else
-    fputs("null", f);
-}
 
 void tc_report_json(FILE *f, const tc_rows *rows, const tc_result *res) {
   fputs("{\"rows\": [", f);
   for (int i = 0; i < rows->n; i++) {
     const tc_result *q = &res[i];
     fprintf(f, "%s\n  {\"row\": %d, \"ftp_co2_g_per_mi\": ", i ? "," : "", rows->r[i].row);
-    jnum(f, q->ok ? q->ftp : NAN);
+    pr_json_num(f, q->ok ? q->ftp : NAN);
     fputs(", \"hwy_co2_g_per_mi\": ", f);
-    jnum(f, q->ok ? q->hwy : NAN);
+    pr_json_num(f, q->ok ? q->hwy : NAN);
     fputs(", \"combined_co2_g_per_mi\": ", f);
-    jnum(f, q->ok ? q->comb : NAN);
+    pr_json_num(f, q->ok ? q->comb : NAN);
     fputs(", \"error\": ", f);
     if (q->ok)
       fputs("null", f);
     else
-      jstr(f, q->msg);
+      pr_json_str(f, q->msg);
     fputc('}', f);
   }
   fputs("\n]}\n", f);
