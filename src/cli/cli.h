@@ -34,6 +34,16 @@ int cmd_tstcar(int argc, char **argv);
 int cli_error(const bd_err *e);
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* A subcommand of a command with subcommands (map, engine, fleet). */
+typedef struct cli_sub {
+  const char *name;
+  int (*run)(int argc, char **argv);
+} cli_sub;
+/* Run argv[1]'s subcommand of cmd from subs (NULL-terminated) with argv shifted by one; the
+ * help (to stdout for help/-h/--help, to stderr with exit 2 when none is given), or a usage
+ * error naming the subcommands. */
+int cli_subcommand(const char *cmd, const char *help, const cli_sub *subs, int argc, char **argv);
+
 /* Growable list of option strings (for repeated --set / --log). */
 typedef struct cli_strs {
   const char **v;

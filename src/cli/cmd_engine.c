@@ -411,15 +411,9 @@ out:
 }
 
 int cmd_engine(int argc, char **argv) {
-  if (argc < 2) {
-    fputs(engine_help, stderr);
-    return CLI_ERROR;
-  }
-  if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-    fputs(engine_help, stdout);
-    return CLI_OK;
-  }
-  if (!strcmp(argv[1], "scale")) return engine_scale(argc - 1, argv + 1);
-  if (!strcmp(argv[1], "compare")) return engine_compare(argc - 1, argv + 1);
-  return cli_usage_error("engine", "unknown subcommand '%s' (scale or compare)", argv[1]);
+  static const cli_sub subs[] = {
+      {"scale", engine_scale},
+      {"compare", engine_compare},
+      {NULL, NULL}};
+  return cli_subcommand("engine", engine_help, subs, argc, argv);
 }

@@ -468,18 +468,11 @@ out:
 }
 
 int cmd_fleet(int argc, char **argv) {
-  if (argc < 2) {
-    fputs(fleet_help, stderr);
-    return CLI_ERROR;
-  }
-  if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-    fputs(fleet_help, stdout);
-    return CLI_OK;
-  }
-  if (!strcmp(argv[1], "final-drive")) return fleet_final_drive(argc - 1, argv + 1);
-  if (!strcmp(argv[1], "trans")) return fleet_trans(argc - 1, argv + 1);
-  if (!strcmp(argv[1], "roadload")) return fleet_roadload(argc - 1, argv + 1);
-  if (!strcmp(argv[1], "neutral")) return fleet_neutral(argc - 1, argv + 1);
-  return cli_usage_error("fleet", "unknown subcommand '%s' (final-drive, trans, roadload or "
-                         "neutral)", argv[1]);
+  static const cli_sub subs[] = {
+      {"final-drive", fleet_final_drive},
+      {"trans", fleet_trans},
+      {"roadload", fleet_roadload},
+      {"neutral", fleet_neutral},
+      {NULL, NULL}};
+  return cli_subcommand("fleet", fleet_help, subs, argc, argv);
 }

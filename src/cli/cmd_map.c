@@ -412,15 +412,9 @@ out:
 }
 
 int cmd_map(int argc, char **argv) {
-  if (argc < 2) {
-    fputs(map_help, stderr);
-    return CLI_ERROR;
-  }
-  if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-    fputs(map_help, stdout);
-    return CLI_OK;
-  }
-  if (!strcmp(argv[1], "build")) return map_build(argc - 1, argv + 1);
-  if (!strcmp(argv[1], "plot")) return map_plot(argc - 1, argv + 1);
-  return cli_usage_error("map", "unknown subcommand '%s' (build or plot)", argv[1]);
+  static const cli_sub subs[] = {
+      {"build", map_build},
+      {"plot", map_plot},
+      {NULL, NULL}};
+  return cli_subcommand("map", map_help, subs, argc, argv);
 }

@@ -54,6 +54,25 @@ static void usage(FILE *f) {
              "error.\n");
 }
 
+int cli_subcommand(const char *cmd, const char *help, const cli_sub *subs, int argc, char **argv) {
+  if (argc < 2) {
+    fputs(help, stderr);
+    return CLI_ERROR;
+  }
+  if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    fputs(help, stdout);
+    return CLI_OK;
+  }
+  char names[256] = "";
+  size_t k = 0;
+  for (const cli_sub *s = subs; s->name; s++) {
+    if (!strcmp(argv[1], s->name)) return s->run(argc - 1, argv + 1);
+    k += (size_t)snprintf(names + k, k < sizeof names ? sizeof names - k : 0, "%s%s",
+                          s == subs ? "" : s[1].name ? ", " : " or ", s->name);
+  }
+  return cli_usage_error(cmd, "unknown subcommand '%s' (%s)", argv[1], names);
+}
+
 int cli_error(const bd_err *e) {
   fprintf(stderr, "%s\n", e->set ? e->msg : "alphasim: unknown error");
   return CLI_ERROR;
